@@ -19,13 +19,15 @@ import time
 
 from pcenv.config import load_scenario
 
-# (case name, scenario, overrides); --quick shortens the runs and coarsens the mesh.
+# (case name, scenario, overrides); --quick shortens the runs and coarsens the mesh. The first two
+# run each solver at its own step (the bundled solver.dt_s: null): the modal solver at 1 ms, the
+# reference at 0.5 ms (agreement: docs/benchmarks.md); the "-0.5ms" rows run the modal solver at
+# the reference's step, for the ratio at equal steps.
 CASES = [
     ("en50318-300", "en50318", ["speed_kmh=300"], ("modal", "reference")),
     ("seed-350-hybrid", "seed-350-hybrid", [], ("modal", "reference")),
-    # the modal solver at 1 ms (statistics within 0.3 % of the reference at 0.5 ms: docs/benchmarks.md)
-    ("en50318-300-1ms", "en50318", ["speed_kmh=300", "solver.dt_s=0.001"], ("modal",)),
-    ("seed-350-hybrid-1ms", "seed-350-hybrid", ["solver.dt_s=0.001"], ("modal",)),
+    ("en50318-300-0.5ms", "en50318", ["speed_kmh=300", "solver.dt_s=0.0005"], ("modal",)),
+    ("seed-350-hybrid-0.5ms", "seed-350-hybrid", ["solver.dt_s=0.0005"], ("modal",)),
 ]
 QUICK = ["catenary.mesh.element_length_m=0.5", "solver.dt_s=0.001", "end_m=200", "section_m=[100, 180]"]
 SPANS = (5, 10, 20, 40)
@@ -114,7 +116,7 @@ def span_scaling(quick: bool = False, spans=SPANS, progress=None) -> list[dict]:
         ov = [f"catenary.n_spans={n}", "start_m=25", f"end_m={min(length - 25, 25 + 2.0 * 97.2)}",
               f"section_m=[25, {min(length - 25, 25 + 2.0 * 97.2)}]"]
         if quick:
-            ov += ["catenary.mesh.element_length_m=0.5", "solver.dt_s=0.001"]
+            ov += ["catenary.mesh.element_length_m=0.5"]
         try:
             r = run_case(f"seed-{n}-spans", "seed-350-hybrid", ov, "modal")
             r["spans"] = n
@@ -130,7 +132,7 @@ def benchmark(quick: bool = False, with_envs: bool = True, with_spans: bool = Fa
               progress=None) -> dict:
     cases = []
     for name, scenario, ov, solvers in CASES:
-        if quick and name.endswith("-1ms"):
+        if quick and name.endswith("-0.5ms"):
             continue
         ov = list(ov) + (QUICK if quick else [])
         for solver in solvers:
@@ -143,7 +145,7 @@ def benchmark(quick: bool = False, with_envs: bool = True, with_spans: bool = Fa
             if progress:
                 progress(c)
     for m in cases:
-        base = m["case"].removesuffix("-1ms")
+        base = m["case"].removesuffix("-0.5ms")
         r = next((c for c in cases if c["case"] == base and c["solver"] == "reference"), None)
         if m["solver"] == "modal" and r is not None:
             m["speedup_vs_reference"] = m["rtf"] / r["rtf"]
@@ -181,11 +183,13 @@ def env_rates(quick: bool, n_steps: int = 1000) -> list[dict]:
 
 
 def format_table(report: dict) -> str:
-    lines = [f"{'case':<18}{'solver':<11}{'DOF':>7}{'modes':>7}{'sim s':>8}{'wall s':>9}{'x real time':>13}"
-             f"{'setup s':>9}{'peak MB':>9}"]
+    lines = [f"{'case':<22}{'solver':<11}{'dt ms':>6}{'DOF':>7}{'modes':>7}{'sim s':>8}{'wall s':>9}"
+             f"{'x real time':>13}{'setup s':>9}{'peak MB':>9}"]
     for c in report["cases"]:
-        lines.append(f"{c['case']:<18}{c['solver']:<11}{c['n_dof']:>7}{c.get('modes', ''):>7}{c['sim_s']:>8.2f}"
-                     f"{c['wall_s']:>9.2f}{c['rtf']:>13.3f}{c['setup_s']:>9.2f}{c['peak_rss_mb']:>9.0f}")
+        dt_ms = 1e3 * c.get("dt_s", float("nan"))
+        lines.append(f"{c['case']:<22}{c['solver']:<11}{dt_ms:>6.2g}{c['n_dof']:>7}{c.get('modes', ''):>7}"
+                     f"{c['sim_s']:>8.2f}{c['wall_s']:>9.2f}{c['rtf']:>13.3f}{c['setup_s']:>9.2f}"
+                     f"{c['peak_rss_mb']:>9.0f}")
     for c in report["cases"]:
         if c["solver"] == "modal":
             lines.append(f"{c['case']}: modal {c.get('speedup_vs_reference', float('nan')):.0f}x faster than "

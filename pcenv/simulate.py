@@ -30,7 +30,7 @@ def modal_options(sv: SolverParams) -> dict:
     """Keyword options of :class:`pcenv.solver.modal.ModalStepper` from the solver settings."""
     return dict(cutoff_hz=sv.cutoff_hz, lateral_cutoff_hz=sv.lateral_cutoff_hz, residual=sv.residual_flexibility,
                 residual_reach_m=sv.residual_reach_m,
-                dropper_window_m=sv.dropper_window_m, cache=sv.cache,
+                dropper_window_m=sv.dropper_window_m, scheme=sv.modal_scheme, cache=sv.cache,
                 max_active_set_iterations=sv.max_active_set_iterations)
 
 

@@ -9,5 +9,5 @@ section_m: [240.0, 360.0]   # [A] the two central spans
 band_hz: [0.0, 20.0]    # [P] low-pass 20 Hz, zero phase
 solver:
   kind: modal
-  dt_s: 0.0005          # convergence study: docs/validation.md
+  dt_s: null            # the solver's own step: 1 ms modal (exact), 0.5 ms reference (docs/benchmarks.md)
   hht_alpha: -0.05

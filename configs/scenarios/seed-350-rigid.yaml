@@ -11,5 +11,5 @@ section_m: [100.0, 400.0]
 band_hz: [0.0, 20.0]
 solver:
   kind: modal
-  dt_s: 0.0005
+  dt_s: null            # the solver's own step: 1 ms modal (exact), 0.5 ms reference (docs/benchmarks.md)
   hht_alpha: -0.05

@@ -267,14 +267,21 @@ class SolverParams:
     """Time integration: HHT-alpha (alpha = 0 is Newmark's average acceleration).
 
     ``kind: reference`` integrates every DOF of the finite-element model; ``kind: modal``
-    (the fast solver) integrates the catenary's modes up to ``cutoff_hz`` with the same
-    HHT-alpha rule, adds the quasi-static response of the omitted modes at the interfaces
-    (``residual_flexibility``) and solves slack droppers and contact exactly, as the
-    reference does. The modal fields are ignored by the reference solver.
+    (the fast solver) integrates the catenary's modes up to ``cutoff_hz``, adds the
+    quasi-static response of the omitted modes at the interfaces (``residual_flexibility``)
+    and solves slack droppers and contact exactly, as the reference does. Its modes are
+    stepped in closed form (``modal_scheme: exact``) or by the reference's HHT-alpha rule
+    (``hht``); the pantographs always by HHT-alpha. The modal fields are ignored by the
+    reference solver.
+
+    ``dt_s: null`` (the default) takes each solver's own step, the one its convergence
+    study and the agreement with the reference support (docs/validation.md,
+    docs/benchmarks.md): 0.5 ms for the reference and for modal ``hht``, 1 ms for modal
+    ``exact``.
     """
 
     kind: Literal["reference", "modal"] = "modal"
-    dt_s: float = field(default=5.0e-4, metadata=_pos("s", le=0.01))
+    dt_s: float | None = field(default=None, metadata=_pos("s", le=0.01))
     hht_alpha: float = field(default=-0.05, metadata={"ge": -1.0 / 3.0, "le": 0.0})
     max_active_set_iterations: int = field(default=50, metadata={"ge": 1})
     output_every: int = field(default=1, metadata={"ge": 1})
@@ -283,7 +290,18 @@ class SolverParams:
     residual_flexibility: bool = True
     residual_reach_m: float = field(default=2.0, metadata=_pos("m", le=50.0))
     dropper_window_m: float = field(default=60.0, metadata=_pos("m"))
+    # how each mode is stepped: "hht" (the reference's rule) or "exact" (closed form, force linear in the step)
+    modal_scheme: Literal["hht", "exact"] = "exact"
     cache: bool = True  # keep modal models on disk ($PCENV_CACHE_DIR or ~/.cache/pcenv)
+
+    def __post_init__(self) -> None:
+        if self.dt_s is None:
+            object.__setattr__(self, "dt_s", default_time_step(self.kind, self.modal_scheme))
+
+
+def default_time_step(kind: str, modal_scheme: str = "exact") -> float:
+    """The step (s) a solver takes when ``solver.dt_s`` is not given."""
+    return 1.0e-3 if kind == "modal" and modal_scheme == "exact" else 5.0e-4
 
 
 @dataclass(frozen=True)

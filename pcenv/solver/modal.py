@@ -35,6 +35,7 @@ from pcenv.errors import ConfigError, SimulationError
 from pcenv.solver import modal_kernel as kern
 from pcenv.solver.cache import cached_arrays
 from pcenv.solver.modal_model import CatenaryModalModel, build_modal_model, model_key
+from pcenv.solver.modal_propagator import SCHEMES, coefficients
 from pcenv.solver.reference import RawHistory, check_time_step
 from pcenv.solver.system import CoupledSystem
 
@@ -48,6 +49,7 @@ _ERRORS = {
     kern.ERR_OFF_STRIP: "the wire left the collector strip",
     kern.ERR_OFF_LINE: "a collector left the line",
     kern.ERR_NONFINITE: "diverged (non-finite state); reduce solver.dt_s or check the parameters",
+    kern.ERR_SINGULAR: "interface forces could not be solved (singular system); reduce solver.dt_s",
 }
 
 
@@ -122,12 +124,14 @@ class ModalStepper:
 
     def __init__(self, system: CoupledSystem, dt_s: float, alpha: float = -0.05, *, cutoff_hz: float = 250.0,
                  lateral_cutoff_hz: float | None = 100.0, residual: bool = True, residual_reach_m: float = 2.0,
-                 dropper_window_m: float = 60.0,
+                 dropper_window_m: float = 60.0, scheme: str = "exact",
                  cache: bool = True, max_active_set_iterations: int = 50):
         check_time_step(system, dt_s)
         if not -1.0 / 3.0 <= alpha <= 0.0:
             raise ValueError(f"alpha={alpha}: HHT needs -1/3 <= alpha <= 0")
-        self.system, self.dt_s, self.alpha = system, dt_s, alpha
+        if scheme not in SCHEMES:
+            raise ConfigError("solver.modal_scheme", scheme, f"one of {list(SCHEMES)}")
+        self.system, self.dt_s, self.alpha, self.scheme = system, dt_s, alpha, scheme
         self.cutoff_hz, self.dropper_window_m = cutoff_hz, dropper_window_m
         self.max_iter = max_active_set_iterations
         self.model, self.cache_hit, self.setup_modes_s = modal_model_for(system, cutoff_hz, residual,
@@ -149,19 +153,17 @@ class ModalStepper:
         self._hht = (alpha, scale, c0, c1, c2, c3, c4, c5)
         dp = cat.params.damping
         w2 = md.omega2
-        cm = dp.alpha_1_s + dp.beta_s * w2
-        A = c0 + (1 + alpha) * (c1 * cm + w2)
-        invA = 1.0 / A
-        Ru = c0 + (1 + alpha) * c1 * cm + alpha * w2
-        Rv = c2 + (alpha - (1 + alpha) * c4) * cm
-        Ra = c3 - (1 + alpha) * c5 * cm
+        self._cm = cm = dp.alpha_1_s + dp.beta_s * w2
+        coef = np.ascontiguousarray(coefficients(self.scheme, w2, cm, h, alpha))
+        gain = coef[3]
         # pantographs: dense physical block
         sl = slice(n_cat, sy.n_dof)
         Mp, Cp, Kp = (np.asarray(X[sl, sl].toarray()) for X in (sy.M, sy.C, sy.K))
         Ap = c0 * Mp + (1 + alpha) * (c1 * Cp + Kp)
-        self._pan = (np.linalg.inv(Ap), c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
+        Ap_inv = np.linalg.inv(Ap)
+        self._pan = (Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
                      c2 * Mp + (alpha - (1 + alpha) * c4) * Cp, c3 * Mp - (1 + alpha) * c5 * Cp,
-                     np.zeros(sy.n_dof - n_cat))
+                     np.ascontiguousarray(Ap_inv.T), np.zeros(sy.n_dof - n_cat))
         # line geometry
         geo = cat.geo
         nodal = np.ascontiguousarray(cat._element_tables[3], dtype=float)
@@ -174,7 +176,7 @@ class ModalStepper:
                      float(p.contact_wire.radius_m), has_w, has_u)
         # modal interface data that depend on the time step
         phid = md.phid
-        Gdd = scale * (phid * invA) @ phid.T + md.R_dd
+        Gdd = (phid * gain) @ phid.T + md.R_dd
         HR = md.R_dr.copy()
         for a in range(5):
             w = int(md.type_width[a])
@@ -183,11 +185,12 @@ class ModalStepper:
             m0 = int(md.type_m0[a])
             P = md.phi_rows[md.type_ptr[a]:md.type_ptr[a] + md.phi_rows.size][: len(md.node_dof) * w]
             P = P.reshape(len(md.node_dof), w)
-            HR[:, :, a] += scale * (phid[:, m0:m0 + w] * invA[m0:m0 + w]) @ P.T
+            HR[:, :, a] += (phid[:, m0:m0 + w] * gain[m0:m0 + w]) @ P.T
         dk = cat.dropper_k.astype(float)
-        self._mod = (md.type_m0, md.type_width, md.type_ptr, md.phi_rows, invA, Ru, Rv, Ra, int(md.reach_nodes),
+        self._mod = (md.type_m0, md.type_width, md.type_ptr, md.phi_rows, coef, SCHEMES.index(self.scheme),
+                     int(md.reach_nodes),
                      md.R_node, phid, md.phid_m0, md.phid_m1, Gdd, HR, md.R_dr, self._dropper_x(),
-                     dk, np.asarray(sy.dropper_offset, dtype=float))
+                     dk, np.asarray(sy.dropper_offset, dtype=float)) + self._blocks()
         # collectors
         nc = len(sy.collectors)
         nl = max(c.n_dof for c in sy.collectors)
@@ -222,11 +225,35 @@ class ModalStepper:
                     np.zeros(ni, dtype=np.int64), np.zeros(ni), np.zeros(ni), np.zeros((ni, ni)), np.zeros(ni),
                     np.zeros(ni), np.zeros(ni), np.zeros(ni, dtype=np.bool_), np.zeros(ni, dtype=np.bool_),
                     np.zeros((self.max_iter + 1, ni), dtype=np.bool_), np.zeros(ni), np.zeros((ni, ni)),
-                    np.zeros(ni), np.zeros(nc))
+                    np.zeros(ni), np.zeros(nc), np.zeros(nm), np.zeros(nc), np.zeros((nc, nc)),
+                    np.full((nc, 5), -1.0), np.zeros((nc, npan)))
         sup = cat.support_uplift_dofs
         node_of_v = {int(d): i for i, d in enumerate(md.node_dof[:, 0]) if d >= 0}
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)
+        self._sup_x = np.ascontiguousarray(geo.x_m[self._sup_nodes], dtype=float)
         self._dof_map = {int(d): (i, a) for a in range(5) for i, d in enumerate(md.node_dof[:, a]) if d >= 0}
+
+    def _blocks(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ranges of modes that are forced together ((n_b, 2) first, one past last) and the block
+        of each contact-wire DOF type: the kernel skips a block until something forces it."""
+        md = self.model
+        nm = md.n_modes
+        ranges = sorted({(int(md.type_m0[a]), int(md.type_m0[a] + md.type_width[a]))
+                         for a in range(5) if md.type_width[a] > 0})
+        out, k = [], 0
+        for m0, m1 in ranges:
+            if m0 > k:
+                out.append((k, m0))  # modes no collector reaches (forced by droppers only)
+            out.append((m0, m1))
+            k = m1
+        if k < nm:
+            out.append((k, nm))
+        blk = np.array(out, dtype=np.int64).reshape(-1, 2)
+        type_blk = np.zeros(5, dtype=np.int64)
+        for a in range(5):
+            if md.type_width[a] > 0:
+                type_blk[a] = int(np.flatnonzero(blk[:, 0] == md.type_m0[a])[0])
+        return blk, type_blk
 
     def _dropper_x(self) -> np.ndarray:
         cat = self.system.catenary
@@ -270,7 +297,7 @@ class ModalStepper:
         md, n_cat = self.model, self.n_cat
         nm, npan, nc = md.n_modes, sy.n_dof - n_cat, len(sy.collectors)
         nd = md.phid.shape[0]
-        self._pan = self._pan[:4] + (sy.f_const[n_cat:].copy(),)
+        self._pan = self._pan[:5] + (sy.f_const[n_cat:].copy(),)
         p0 = u0[n_cat:].copy()
         lam_c = np.array([c.static_force_N for c in sy.collectors])
         lam_d = sy.initial_dropper_force.copy()
@@ -283,7 +310,8 @@ class ModalStepper:
             prow = np.zeros(self._wk[1].shape[1])
             rows, normal = np.zeros_like(self._wk[7]), np.zeros(3)
             ne, off, _e, _xi, code = kern._geometry(j, float(self._col_x0[j]), np.zeros(nm), p0, False, self._cat,
-                                                    self._mod, self._col, e_node, e_type, e_w, prow, rows, normal)
+                                                    self._mod, self._col, e_node, e_type, e_w, prow, rows, normal,
+                                                    np.full(5, -1.0))
             if code:
                 raise SimulationError(_ERRORS[code], step=0, time_s=0.0)
             ents.append((e_node[:ne], e_type[:ne], e_w[:ne], normal[1]))
@@ -311,14 +339,24 @@ class ModalStepper:
         for j, c in enumerate(sy.collectors):
             o = c.dof_offset - n_cat
             fnl_p[o:o + c.n_dof] -= lam_c[j] * prows[j][:c.n_dof]
+        lat_cache, q_pred, v_pred = self._wk[-2], self._wk[9], self._wk[-5]
+        lat_cache[:, 0] = -1.0  # no cached lateral rows of the old state
+        q_pred[:] = 0.0  # blocks at rest are skipped by the kernel: no stale predictions there
+        v_pred[:] = 0.0
         self._st = (q0, np.zeros(nm), np.zeros(nm), p0, np.zeros(npan), np.zeros(npan), f_m.copy(), fnl_p,
                     np.zeros(nm), np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.bool_),
-                    np.zeros(2, dtype=np.int64), np.zeros((nc, 3)))
+                    np.zeros(2, dtype=np.int64), np.zeros((nc, 3)), np.full(nd, np.nan),
+                    np.zeros(nd, dtype=np.int64), self._live(q0, f_m))
         self.step_index = 0
         view = self.u
         for j, c in enumerate(sy.collectors):
             self._st[15][j] = sy.contact_geometry(c, float(self._col_x0[j]), view).normal
         self.iterations = 0
+
+    def _live(self, q0: np.ndarray, f_m: np.ndarray) -> np.ndarray:
+        """Blocks of modes not at rest in the initial state."""
+        blk = self._mod[-2]
+        return np.array([bool(np.any(q0[a:b] != 0) or np.any(f_m[a:b] != 0)) for a, b in blk], dtype=np.bool_)
 
     @property
     def t_s(self) -> float:
@@ -374,16 +412,12 @@ class ModalStepper:
     def run(self, n_steps: int, extra_force=None, rec=None, record_every: int = 0, rec0: int = 0) -> int:
         """Advance ``n_steps`` (the same extra force on each); returns the records written."""
         if rec is None:
-            rec = _empty_records(len(self.system.collectors), len(self._sup_nodes), self._sup_nodes)
+            rec = _empty_records(self)
             record_every = 0
-        try:
-            code, step, n_rec = kern.run_steps(
-                int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
-                self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, self._extra(extra_force),
-                float(self.dropper_window_m), CHECK_EVERY, int(self.max_iter), int(record_every), int(rec0))
-        except np.linalg.LinAlgError as exc:  # a singular interface system: the state is unusable
-            raise SimulationError(f"interface forces could not be solved ({exc}); reduce solver.dt_s",
-                                  step=self.step_index + 1) from None
+        code, step, n_rec = kern.run_steps(
+            int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
+            self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, self._extra(extra_force),
+            float(self.dropper_window_m), CHECK_EVERY, int(self.max_iter), int(record_every), int(rec0))
         if code:
             self.step_index = step
             raise SimulationError(_ERRORS[code], step=step, time_s=step * self.dt_s)
@@ -395,10 +429,15 @@ class ModalStepper:
         self.run(1, extra_force)
 
     # ------------------------------------------------------------------ reading the state
+    def _modal_acceleration(self) -> np.ndarray:
+        """Modal accelerations from the equations of motion (the exact scheme does not carry them)."""
+        st = self._st
+        return st[6] + st[8] - self._cm * st[1] - self.model.omega2 * st[0]
+
     def catenary_value(self, dofs, which: int) -> np.ndarray:
         """Displacement (0), velocity (1) or acceleration (2) of catenary DOFs from the modes
         (NaN for DOFs that are not the contact wire's)."""
-        vec = self._st[which]
+        vec = self._modal_acceleration() if which == 2 and self.scheme == "exact" else self._st[which]
         md = self.model
         out = np.full(len(dofs), np.nan)
         for i, d in enumerate(np.asarray(dofs, dtype=int)):
@@ -447,10 +486,27 @@ class _StateView:
         return full.astype(dtype) if dtype is not None else full
 
 
-def _empty_records(nc: int, n_sup: int, sup_nodes, n: int = 1):
+SUPPORT_EVERY_S = 5.0e-3
+
+
+def _empty_records(st: "ModalStepper", n: int = 1):
+    """Record arrays for n rows; supports farther than a span from every collector are
+    evaluated every SUPPORT_EVERY_S only (see :func:`_fill_supports`)."""
+    nc, n_sup = len(st.system.collectors), len(st._sup_nodes)
+    every = np.array([max(1, int(round(SUPPORT_EVERY_S / st.dt_s)))], dtype=np.int64)
     return (np.zeros(n), np.zeros((n, nc)), np.zeros((n, nc)), np.zeros((n, nc, 3)), np.zeros((n, nc)),
             np.zeros((n, nc, 3)), np.zeros((n, n_sup)), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
-            sup_nodes)
+            st._sup_nodes, st._sup_x, every)
+
+
+def _fill_supports(t_s: np.ndarray, uplift: np.ndarray) -> None:
+    """Linear interpolation in time of the support uplifts the kernel skipped (NaN): a support
+    away from the collectors moves slowly (its uplift there is a few mm at a few Hz)."""
+    for k in range(uplift.shape[1]):
+        col = uplift[:, k]
+        bad = np.isnan(col)
+        if bad.any():
+            col[bad] = np.interp(t_s[bad], t_s[~bad], col[~bad])
 
 
 def integrate_modal(system: CoupledSystem, duration_s: float, dt_s: float, alpha: float = -0.05,
@@ -460,7 +516,7 @@ def integrate_modal(system: CoupledSystem, duration_s: float, dt_s: float, alpha
     nc = len(system.collectors)
     n_steps = int(round(duration_s / dt_s))
     n_out = n_steps // output_every + 1
-    rec = _empty_records(nc, len(st._sup_nodes), st._sup_nodes, n_out)
+    rec = _empty_records(st, n_out)
     # row 0: the initial state
     rec[0][0] = 0.0
     for j, c in enumerate(system.collectors):
@@ -484,6 +540,7 @@ def integrate_modal(system: CoupledSystem, duration_s: float, dt_s: float, alpha
         done += n
         if progress is not None:
             progress(n)
+    _fill_supports(rec[0], rec[6])
     hist = RawHistory(t_s=rec[0], collector_x_m=rec[1], contact_force_N=rec[2], collector_disp_m=rec[4],
                       collector_accel_ms2=rec[5][:, :, 1].copy(), support_uplift_m=rec[6], slack_droppers=rec[7],
                       active_set_iterations=rec[8], contact_force_xyz_N=rec[3], collector_accel_xyz_ms2=rec[5])

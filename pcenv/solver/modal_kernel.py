@@ -19,7 +19,7 @@ from numba import njit
 _FM = {"reassoc", "contract", "nsz", "arcp"}
 
 # error codes returned by run_steps (0 = fine)
-ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_OFF_STRIP, ERR_OFF_LINE, ERR_NONFINITE = 1, 2, 3, 4, 5, 6
+ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_OFF_STRIP, ERR_OFF_LINE, ERR_NONFINITE, ERR_SINGULAR = 1, 2, 3, 4, 5, 6, 7
 
 
 @njit(cache=True, fastmath=_FM)
@@ -121,6 +121,38 @@ def _surface(j, z, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, n0):
 
 
 @njit(cache=True, fastmath=_FM)
+def _solve_in_place(A, b, n):
+    """Solve A[:n, :n] x = b[:n] by Gaussian elimination with partial pivoting; x replaces b and
+    A is overwritten. The interface systems are a few unknowns, where LAPACK's call costs more
+    than the work. Returns False if the matrix is singular (or not finite)."""
+    for c in range(n):
+        piv = c
+        big = abs(A[c, c])
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > big:
+                piv, big = r, abs(A[r, c])
+        if not (big > 0.0) or not np.isfinite(big):
+            return False
+        if piv != c:
+            for k in range(c, n):
+                A[c, k], A[piv, k] = A[piv, k], A[c, k]
+            b[c], b[piv] = b[piv], b[c]
+        inv = 1.0 / A[c, c]
+        for r in range(c + 1, n):
+            f = A[r, c] * inv
+            if f != 0.0:
+                for k in range(c + 1, n):
+                    A[r, k] -= f * A[c, k]
+                b[r] -= f * b[c]
+    for c in range(n - 1, -1, -1):
+        acc = b[c]
+        for k in range(c + 1, n):
+            acc -= A[c, k] * b[k]
+        b[c] = acc / A[c, c]
+    return True
+
+
+@njit(cache=True, fastmath=_FM)
 def _hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent):
     """Append the cubic-Hermite entries of element e for DOF types a0 (displacement) and a0 + 1
     (rotation), weights ``scale * N``; fixed DOFs are left out. Returns the new entry count."""
@@ -136,12 +168,14 @@ def _hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type,
     return n_ent
 
 
-@njit(cache=True, fastmath=_FM)
-def _geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, prow, rows, normal):
+@njit(cache=True, fastmath=_FM, inline="always")
+def _geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, prow, rows, normal, lat):
     """Contact vector of collector j at wire position x (state q, p if use_state).
 
     Fills the wire entries (node, DOF type, weight), the pantograph row ``prow`` (local DOFs),
-    the surface rows and the normal; returns (n_entries, gap offset, element, xi, ok_code)."""
+    the surface rows and the normal; returns (n_entries, gap offset, element, xi, ok_code).
+    ``lat`` caches the lateral displacement and rotation of element ``lat[0]``'s nodes in the
+    state q (``lat[0] = -1``: none; the caller resets it when q changes)."""
     xn, node_dof, nodal, span, n_spans, stag, px0, pdx, pvals, radius, has_w, has_u = cat
     type_m0, type_width, type_ptr, phi_rows = mod[0], mod[1], mod[2], mod[3]
     (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h,
@@ -159,10 +193,13 @@ def _geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, p
     off, nl = col_off[j], col_n[j]
     lateral = _stagger(x, span, n_spans, stag)
     if use_state and has_w:
-        lateral += (N0 * _row_dot(e, 2, q, type_m0, type_width, type_ptr, phi_rows)
-                    + N1 * _row_dot(e, 3, q, type_m0, type_width, type_ptr, phi_rows)
-                    + N2 * _row_dot(e + 1, 2, q, type_m0, type_width, type_ptr, phi_rows)
-                    + N3 * _row_dot(e + 1, 3, q, type_m0, type_width, type_ptr, phi_rows))
+        if lat[0] != e:
+            lat[1] = _row_dot(e, 2, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[2] = _row_dot(e, 3, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[3] = _row_dot(e + 1, 2, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[4] = _row_dot(e + 1, 3, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[0] = e
+        lateral += N0 * lat[1] + N1 * lat[2] + N2 * lat[3] + N3 * lat[4]
     h, ok = _surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
     if not ok:
         return 0, 0.0, e, xi, ERR_OFF_STRIP
@@ -217,26 +254,162 @@ def _res(node_i, a, node_j, b, R_node, reach):
 
 
 @njit(cache=True, fastmath=_FM)
+def _project(ne, e_node, e_type, e_w, out, type_m0, type_width, type_ptr, phi_rows):
+    """out = the modal projection of a contact vector (ne entries): one pass per block of modes.
+
+    Entries of the types of one block (v and rv, w and rw, or u) are combined four at a time,
+    so that each mode is written once."""
+    nm = out.size
+    cover = 0
+    for a0 in (0, 2, 4):
+        cover += type_width[a0]
+    if cover != nm:
+        for k in range(nm):
+            out[k] = 0.0
+    for a0 in (0, 2, 4):
+        w = type_width[a0]
+        if w == 0:
+            continue
+        m0 = type_m0[a0]
+        n = 0
+        p0, p1, p2, p3 = 0, 0, 0, 0
+        w0, w1, w2, w3 = 0.0, 0.0, 0.0, 0.0
+        for i in range(ne):
+            a = e_type[i]
+            if a == a0 or (a0 < 4 and a == a0 + 1):
+                pp = type_ptr[a] + e_node[i] * type_width[a]
+                if n == 0:
+                    p0, w0 = pp, e_w[i]
+                elif n == 1:
+                    p1, w1 = pp, e_w[i]
+                elif n == 2:
+                    p2, w2 = pp, e_w[i]
+                elif n == 3:
+                    p3, w3 = pp, e_w[i]
+                n += 1
+        same = a0 == 4 or (type_width[a0 + 1] == w and type_m0[a0 + 1] == m0)
+        if n > 4 or not same:  # general case: zero, then add each entry
+            for k in range(w):
+                out[m0 + k] = 0.0
+            for i in range(ne):
+                a = e_type[i]
+                if a == a0 or (a0 < 4 and a == a0 + 1):
+                    _row_axpy(e_node[i], a, e_w[i], out, type_m0, type_width, type_ptr, phi_rows)
+            continue
+        if n < 2:
+            p1 = p0
+        if n < 3:
+            p2 = p0
+        if n < 4:
+            p3 = p0
+        # slices indexed from 0, so that the compiler knows no index wraps around (and vectorises)
+        _combine4(out[m0:m0 + w], phi_rows[p0:p0 + w], phi_rows[p1:p1 + w], phi_rows[p2:p2 + w],
+                  phi_rows[p3:p3 + w], w0, w1, w2, w3)
+
+
+@njit(cache=True, fastmath=_FM)
+def _combine4(out, r0, r1, r2, r3, w0, w1, w2, w3):
+    for k in range(out.size):
+        out[k] = w0 * r0[k] + w1 * r1[k] + w2 * r2[k] + w3 * r3[k]
+
+
+@njit(cache=True, fastmath=_FM)
+def _predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, sm, gm):
+    """Predictor of a range of modes (1-D views of the coefficient rows and the state), fused
+    with what the interfaces need from it: adds phic_j . q_pred to sm[j] and
+    sum phic_i phic_j gain to gm[i, j] for one or two collectors (ph1 = ph0 when one; nothing
+    is added for more, where the caller sums)."""
+    s0, s1, g00, g01, g11 = 0.0, 0.0, 0.0, 0.0, 0.0
+    for k in range(q.size):  # (the test on the scheme is loop-invariant: the compiler hoists it)
+        if scheme == 0:
+            qp = C0[k] * q[k] + C1[k] * qd[k] + C4[k] * qdd[k] + C2[k] * fnl[k]
+        else:
+            qp = C0[k] * q[k] + C1[k] * qd[k] + C2[k] * fnl[k]
+            v_pred[k] = C4[k] * q[k] + C5[k] * qd[k] + C6[k] * fnl[k]
+        q_pred[k] = qp
+        a, b, g = ph0[k], ph1[k], C3[k]
+        s0 += a * qp
+        s1 += b * qp
+        g00 += a * a * g
+        g01 += a * b * g
+        g11 += b * b * g
+    if nc <= 2:
+        sm[0] += s0
+        gm[0, 0] += g00
+    if nc == 2:
+        sm[1] += s1
+        gm[0, 1] += g01
+        gm[1, 0] += g01
+        gm[1, 1] += g11
+
+
+@njit(cache=True, fastmath=_FM)
+def _update(scheme, C3, C7, q_pred, v_pred, rhs, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
+    """End of the step for a range of modes: each takes its share ``rhs`` of the interface
+    forces; returns the sum of the new displacements (non-finite if any is)."""
+    tot = 0.0
+    if scheme == 0:
+        for k in range(q.size):
+            q1 = q_pred[k] - C3[k] * rhs[k]
+            _newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
+            fnl[k] = -rhs[k]
+            tot += q1
+    else:
+        for k in range(q.size):
+            q1 = q_pred[k] - C3[k] * rhs[k]
+            q[k] = q1
+            qd[k] = v_pred[k] - C7[k] * rhs[k]
+            fnl[k] = -rhs[k]
+            tot += q1
+    return tot
+
+
+@njit(cache=True, fastmath=_FM)
+def _update_direct(scheme, C3, C7, q_pred, v_pred, ph0, ph1, l0, l1, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
+    """:func:`_update` for contact forces alone (one or two collectors, no dropper force): each
+    mode's share ``l0 ph0 + l1 ph1`` is formed on the fly instead of in an array first."""
+    tot = 0.0
+    if scheme == 0:
+        for k in range(q.size):
+            r = l0 * ph0[k] + l1 * ph1[k]
+            q1 = q_pred[k] - C3[k] * r
+            _newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
+            fnl[k] = -r
+            tot += q1
+    else:
+        for k in range(q.size):
+            r = l0 * ph0[k] + l1 * ph1[k]
+            q1 = q_pred[k] - C3[k] * r
+            q[k] = q1
+            qd[k] = v_pred[k] - C7[k] * r
+            fnl[k] = -r
+            tot += q1
+    return tot
+
+
+@njit(cache=True, fastmath=_FM)
 def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f_extra_p, drop_window,
               check_every, max_iter, record_every, rec0):
     """Advance n_steps; returns (error code, step at which it occurred, records written)."""
     alpha, scale, c0, c1, c2, c3, c4, c5 = hht
-    (type_m0, type_width, type_ptr, phi_rows, invA, Ru, Rv, Ra, reach, R_node, phid, phid_m0, phid_m1,
-     Gdd, HR, R_dr, drop_x, drop_k, drop_off) = mod
-    Ap_inv, Rup, Rvp, Rap, fconst_p = pan
+    (type_m0, type_width, type_ptr, phi_rows, coef, scheme, reach, R_node, phid, phid_m0, phid_m1,
+     Gdd, HR, R_dr, drop_x, drop_k, drop_off, blk, type_blk) = mod
+    gain = coef[3]  # modal response to the end-of-step force (the interface flexibility's modal part)
+    Ap_inv, Rup, Rvp, Rap, Apt, fconst_p = pan  # Apt: A_p^-1 transposed (its rows: what a contact force excites)
     (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, sensor) = col
     (q, qd, qdd, p, pd, pdd, fnl_m, fnl_p, fex_m_prev, fex_p_prev, lam_c, lam_d, act_d, flag_d, counters,
-     nrm_last) = st
+     nrm_last, rate_d, next_d, live) = st
     (phic, prow_all, ent_node, ent_type, ent_w, n_ent, offs, rows, normal, q_pred, p_pred, rhs_m, rhs_p,
      fex_m, fex_p, cand, alist, s_pred, s_cur, G, kap, sig, o_all, act, act_new, seen, lam, lhs, bvec,
-     x_all) = wk
-    (r_t, r_x, r_f, r_fxyz, r_disp, r_acc, r_sup, r_slack, r_iter, sup_nodes) = rec
+     x_all, v_pred, sm, gm, lat_c, ypan) = wk
+    (r_t, r_x, r_f, r_fxyz, r_disp, r_acc, r_sup, r_slack, r_iter, sup_nodes, sup_x, sup_every) = rec
     nc = col_x0.size
     nd = drop_x.size
-    nm = invA.size
+    nm = gain.size
     npan = p.size
     xn = cat[0]
     has_u = cat[11]
+    has_w = cat[10]
     n_rec = 0
     for it_step in range(n_steps):
         step = step0 + it_step + 1
@@ -250,14 +423,17 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         fex_p[:] = f_extra_p
         for j in range(nc):
             ne, off, e, xi, code = _geometry(j, x_all[j], q, p, True, cat, mod, col, ent_node[j], ent_type[j],
-                                             ent_w[j], prow_all[j], rows, normal)
+                                             ent_w[j], prow_all[j], rows, normal, lat_c[j])
             if code != 0:
                 return code, step, n_rec
             n_ent[j] = ne
             offs[j] = off
+            for c in range(3):
+                nrm_last[j, c] = normal[c]
             # friction: mu F_n forward on the wire (axial DOFs), backward on the collector
             if mu[j] > 0.0 and lam_c[j] > 0.0 and has_u:
                 fr = mu[j] * lam_c[j]
+                live[type_blk[4]] = True
                 _row_axpy(e, 4, fr * (1.0 - xi), fex_m, type_m0, type_width, type_ptr, phi_rows)
                 _row_axpy(e + 1, 4, fr * xi, fex_m, type_m0, type_width, type_ptr, phi_rows)
                 for i in range(col_n[j]):
@@ -266,16 +442,37 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 for i in range(col_n[j]):
                     fex_p[col_off[j] + i] -= mu[j] * lam_c[j] * rows[0, i]
             # modal projection of the contact vector
-            for k in range(nm):
-                phic[j, k] = 0.0
-            for i in range(ne):
-                _row_axpy(ent_node[j, i], ent_type[j, i], ent_w[j, i], phic[j], type_m0, type_width, type_ptr,
-                          phi_rows)
-        # --- predictor (no interface forces of this step)
-        for k in range(nm):
-            q_pred[k] = (Ru[k] * q[k] + Rv[k] * qd[k] + Ra[k] * qdd[k] - alpha * fnl_m[k]) * invA[k]
-        for k in range(fm0, fm1):
-            q_pred[k] += ((1 + alpha) * fex_m[k] - alpha * fex_m_prev[k]) * invA[k]
+            _project(ne, ent_node[j], ent_type[j], ent_w[j], phic[j], type_m0, type_width, type_ptr, phi_rows)
+        # --- predictor (no interface forces of this step; see pcenv.solver.modal_propagator)
+        # modes of a block that has never been forced are at rest and stay there: skipped
+        for j in range(nc):
+            sm[j] = 0.0
+            for jj in range(nc):
+                gm[j, jj] = 0.0
+            for i in range(n_ent[j]):
+                live[type_blk[ent_type[j, i]]] = True
+        for b in range(blk.shape[0]):
+            if not live[b]:
+                continue
+            k0, k1 = blk[b, 0], blk[b, 1]
+            j1 = 1 if nc == 2 else 0
+            _predict(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1], coef[4, k0:k1],
+                     coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], q_pred[k0:k1],
+                     v_pred[k0:k1], phic[0, k0:k1], phic[j1, k0:k1], sm, gm)
+            if nc > 2:
+                for i in range(nc):
+                    sm[i] += _dot(phic[i, k0:k1], q_pred[k0:k1])
+                    for jj in range(i, nc):
+                        gm[i, jj] += _dot3(phic[i, k0:k1], phic[jj, k0:k1], gain[k0:k1])
+                        if jj != i:
+                            gm[jj, i] = gm[i, jj]
+        for k in range(fm0, fm1):  # friction's known force of this step, on the axial modes
+            dq = gain[k] * fex_m[k] + coef[2, k] * fex_m_prev[k]
+            q_pred[k] += dq
+            for j in range(nc):
+                sm[j] += phic[j, k] * dq
+            if scheme != 0:
+                v_pred[k] += coef[7, k] * fex_m[k] + coef[6, k] * fex_m_prev[k]
         for i in range(npan):
             acc = fconst_p[i] - alpha * fnl_p[i] + (1 + alpha) * fex_p[i] - alpha * fex_p_prev[i]
             for l in range(npan):
@@ -297,7 +494,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 cand[n_i] = d
                 n_i += 1
         for j in range(nc):
-            acc = _dot(phic[j], q_pred)
+            acc = sm[j]
             for i in range(col_n[j]):
                 acc += prow_all[j, i] * p_pred[col_off[j] + i]
             s_pred[j] = acc
@@ -317,16 +514,23 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if not (np.isfinite(s_pred[i]) and np.isfinite(o_all[i])):
                 return ERR_NONFINITE, step, n_rec
         # --- interface flexibility: modal step part, pantograph part, residual part
+        # the pantographs' response to a unit force at each contact, y_j = A_p^-1 b_j (also
+        # what the update below applies)
+        for j in range(nc):
+            o, n = col_off[j], col_n[j]
+            for i in range(npan):
+                ypan[j, i] = 0.0
+            for b1 in range(n):
+                r = prow_all[j, b1]
+                if r != 0.0:
+                    for i in range(npan):
+                        ypan[j, i] += Apt[o + b1, i] * r
         for i in range(nc):
             for jj in range(i, nc):
-                acc = scale * _dot3(phic[i], phic[jj], invA)
+                acc = gm[i, jj]
                 pa = 0.0
                 for a1 in range(col_n[i]):
-                    ra = prow_all[i, a1]
-                    if ra == 0.0:
-                        continue
-                    for b1 in range(col_n[jj]):
-                        pa += ra * Ap_inv[col_off[i] + a1, col_off[jj] + b1] * prow_all[jj, b1]
+                    pa += prow_all[i, a1] * ypan[jj, col_off[i] + a1]
                 acc += scale * pa
                 for ei in range(n_ent[i]):
                     for ej in range(n_ent[jj]):
@@ -363,9 +567,10 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                         ic = alist[c]
                         lhs[r, c] = kap[ir] * G[ir, ic] + (1.0 if r == c else 0.0)
                     bvec[r] = kap[ir] * (s_pred[ir] + o_all[ir])
-                sol = np.linalg.solve(lhs[:na, :na], bvec[:na])
+                if not _solve_in_place(lhs, bvec, na):
+                    return ERR_SINGULAR, step, n_rec
                 for r in range(na):
-                    lam[alist[r]] = sol[r]
+                    lam[alist[r]] = bvec[r]
             changed = False
             marginal_only = True
             for i in range(n_i):
@@ -406,12 +611,19 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         if not converged:
             return 2, step, n_rec
         # --- update the state with this step's interface forces
-        for k in range(nm):
-            rhs_m[k] = 0.0
         for j in range(nc):
             lam_c[j] = lam[j]
-            if lam[j] != 0.0:
-                _axpy(lam[j], phic[j], rhs_m)
+        drop_forces = False
+        for ii in range(nc, n_i):
+            if lam[ii] != 0.0:
+                drop_forces = True
+        direct = nc <= 2 and not drop_forces  # contact forces only: fused into the update below
+        if not direct:
+            for k in range(nm):
+                rhs_m[k] = 0.0
+            for j in range(nc):
+                if lam[j] != 0.0:
+                    _axpy(lam[j], phic[j], rhs_m)
         for d in range(nd):
             lam_d[d] = 0.0
             act_d[d] = False
@@ -422,25 +634,37 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if lam[ii] != 0.0:
                 m0, m1 = phid_m0[d], phid_m1[d]
                 _axpy(lam[ii], phid[d, m0:m1], rhs_m[m0:m1])
+                for b in range(blk.shape[0]):
+                    if blk[b, 0] < m1 and blk[b, 1] > m0:
+                        live[b] = True
         for i in range(npan):
             rhs_p[i] = 0.0
         for j in range(nc):
             for i in range(col_n[j]):
                 rhs_p[col_off[j] + i] += lam[j] * prow_all[j, i]
-        tot = 0.0  # NaN or inf anywhere makes the sum non-finite: one test instead of one per mode
-        for k in range(nm):
-            q1 = q_pred[k] - scale * invA[k] * rhs_m[k]
-            _newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
-            fnl_m[k] = -rhs_m[k]
-            tot += q1
+        for j in range(nc):
+            lat_c[j, 0] = -1.0  # the state changes: the cached lateral rows are stale
+        # NaN or inf anywhere makes the sum non-finite: one test instead of one per mode
+        tot = 0.0
+        for b in range(blk.shape[0]):
+            if not live[b]:
+                continue
+            k0, k1 = blk[b, 0], blk[b, 1]
+            if direct:
+                tot += _update_direct(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
+                                      phic[0, k0:k1], phic[nc - 1, k0:k1], lam[0], lam[1] if nc == 2 else 0.0,
+                                      q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
+            else:
+                tot += _update(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1], rhs_m[k0:k1],
+                               q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
         for k in range(fm0, fm1):
             fex_m_prev[k] = fex_m[k]
         bad = not np.isfinite(tot)
         pmax = 0.0
         for i in range(npan):
             acc = 0.0
-            for l in range(npan):
-                acc += Ap_inv[i, l] * rhs_p[l]
+            for j in range(nc):
+                acc += lam[j] * ypan[j, i]
             p1 = p_pred[i] - scale * acc
             _newmark(p1, p, pd, pdd, i, c0, c1, c2, c3, c4, c5)
             fnl_p[i] = -rhs_p[i]
@@ -466,6 +690,10 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                         break
                 if is_cand:
                     flag_d[d] = False
+                    rate_d[d] = np.nan
+                    next_d[d] = 0
+                    continue
+                if next_d[d] > step:
                     continue
                 m0, m1 = phid_m0[d], phid_m1[d]
                 s, sd = _dot2(phid[d, m0:m1], q[m0:m1], qd[m0:m1])
@@ -473,14 +701,32 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                     for ei in range(n_ent[j]):
                         s -= lam_c[j] * ent_w[j, ei] * R_dr[d, ent_node[j, ei], ent_type[j, ei]]
                 margin = drop_k[d] * (s + drop_off[d])  # dropper tension (N)
-                reserve = 2.0 * drop_k[d] * abs(sd) * check_every * dt
+                # what the tension can lose before the next check: rate and (from the rate at the
+                # last check) curvature, twice over
+                T = check_every * dt
+                curv = 0.0 if np.isnan(rate_d[d]) else abs(sd - rate_d[d]) / T
+                reserve = 2.0 * drop_k[d] * (abs(sd) * T + 0.5 * curv * T * T)
+                rate_d[d] = sd
                 if margin < 0.0:
                     counters[1] += 1  # a dropper went slack outside the window before it was watched
                 flag_d[d] = margin < reserve
+                # one far from slack may skip up to three checks: while its margin holds four
+                # times what the rate and curvature could take over the longer interval
+                n_int = 1
+                while n_int < 4:
+                    Tn = (n_int + 1) * T
+                    if margin < 4.0 * drop_k[d] * (abs(sd) * Tn + 0.5 * curv * Tn * Tn):
+                        break
+                    n_int += 1
+                next_d[d] = step + n_int * check_every
         # --- the surface normal at each contact in the new state: the force's direction as recorded
+        # (the same as at the start of the step where neither the wire's lateral motion nor the
+        # strip's shape can change it)
         for j in range(nc):
+            if not has_w and tab_nz[j] == 1:
+                continue
             ne, off, e, xi, code = _geometry(j, x_all[j], q, p, True, cat, mod, col, ent_node[j], ent_type[j],
-                                             ent_w[j], prow_all[j], rows, normal)
+                                             ent_w[j], prow_all[j], rows, normal, lat_c[j])
             n_ent[j] = ne
             for c in range(3):
                 nrm_last[j, c] = normal[c]
@@ -503,7 +749,18 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 for i in range(col_n[j]):
                     acc += sensor[j, 1, i] * p[col_off[j] + i]
                 r_disp[r, j] = acc
+            # supports within a span of a collector every record; the others every sup_every steps
+            # and at the end of the call (NaN between: the caller interpolates)
+            sup_all = step % sup_every[0] == 0 or it_step == n_steps - 1
             for si in range(sup_nodes.size):
+                if not sup_all:
+                    near = False
+                    for j in range(nc):
+                        if abs(sup_x[si] - x_all[j]) <= cat[3]:
+                            near = True
+                    if not near:
+                        r_sup[r, si] = np.nan
+                        continue
                 nd_s = sup_nodes[si]
                 u_s = _row_dot(nd_s, 0, q, type_m0, type_width, type_ptr, phi_rows)
                 for j in range(nc):

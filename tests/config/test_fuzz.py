@@ -194,7 +194,7 @@ def _wrong_type_values(original):
         return st.one_of(digit_free, ints, st.floats(), lists, maps)
     if isinstance(original, int):  # an integer field takes no float, not even 10.0
         return st.one_of(digit_free, st.booleans(), st.floats(), lists, maps)
-    if isinstance(original, float):
+    if isinstance(original, float) or original is None:  # None: a number that may be null (solver.dt_s)
         return st.one_of(digit_free, st.booleans(), lists, maps)
     if isinstance(original, str):
         return st.one_of(ints, st.floats(), st.booleans(), lists, maps)

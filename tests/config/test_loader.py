@@ -522,8 +522,17 @@ def test_band_above_nyquist_or_reversed(band, dt, allowed):
 
 
 def test_band_just_below_nyquist_is_allowed():
-    s = from_dict(ScenarioParams, with_changes({"band_hz": [0.0, 999.0]}))
+    s = from_dict(ScenarioParams, with_changes({"band_hz": [0.0, 999.0], "solver.dt_s": 5.0e-4}))
     assert s.band_hz == (0.0, 999.0)
+
+
+def test_a_null_step_takes_each_solvers_own_step():
+    """solver.dt_s: null is resolved at load time, so the Nyquist check sees the real step."""
+    modal = from_dict(ScenarioParams, with_changes({"solver.dt_s": None}))
+    ref = from_dict(ScenarioParams, with_changes({"solver.dt_s": None, "solver.kind": "reference"}))
+    hht = from_dict(ScenarioParams, with_changes({"solver.dt_s": None, "solver.modal_scheme": "hht"}))
+    assert (modal.solver.dt_s, ref.solver.dt_s, hht.solver.dt_s) == (1.0e-3, 5.0e-4, 5.0e-4)
+    expect_error(with_changes({"solver.dt_s": None, "band_hz": [0.0, 600.0]}), "band_hz", "Nyquist frequency 500 Hz")
 
 
 def test_negative_band_edge_is_a_bound_error():

@@ -22,54 +22,71 @@ from pcenv.solver.modal_basis import compute_modes, eigenvalues_below
 from pcenv.solver.modal_model import model_key
 from tests.conftest import QUICK
 
-SEED_QUICK = ["catenary.mesh.element_length_m=0.5", "solver.dt_s=0.0005", "end_m=260", "section_m=[100, 250]"]
+# each solver at its own step (solver.dt_s: null): the reference at 0.5 ms, the modal solver at 1 ms
+SEED_QUICK = ["catenary.mesh.element_length_m=0.5", "end_m=260", "section_m=[100, 250]"]
+HHT = ["solver.modal_scheme=hht"]  # modes stepped by the reference's own rule
 
 
-def _pair(name, overrides):
+def _pair(name, overrides, modal=()):
     ref = simulate(load_scenario(name, overrides + ["solver.kind=reference"]))
-    mod = simulate(load_scenario(name, overrides + ["solver.kind=modal"]))
+    mod = simulate(load_scenario(name, overrides + ["solver.kind=modal", *modal]))
     return ref, mod
 
 
-def _band_db(ref, mod, dt, f_max=200.0):
+def _psd(res):
+    """Welch PSD of the total contact force in 1.024 s segments (the same frequency grid at any step)."""
+    dt = float(res.raw.t_s[1] - res.raw.t_s[0])
+    return welch(res.raw.contact_force_N.sum(1), fs=1 / dt, nperseg=int(round(1.024 / dt)))
+
+
+def _band_db(ref, mod, f_max=200.0):
     """Band-averaged (1/3 octave) PSD of the total contact force: modal over reference, in dB,
     in the bands where the reference holds more than 1e-6 of its peak."""
-    fr = ref.raw.contact_force_N.sum(1)
-    fm = mod.raw.contact_force_N.sum(1)
-    f, pr = welch(fr, fs=1 / dt, nperseg=1024)
-    _, pm = welch(fm, fs=1 / dt, nperseg=1024)
+    fr, pr = _psd(ref)
+    fm, pm = _psd(mod)
     out = []
     edges = 2.0 ** np.arange(0, 9.01, 1 / 3)
     for lo, hi in zip(edges[:-1], edges[1:]):
         if lo >= f_max:
             break
-        sel = (f >= lo) & (f < min(hi, f_max))
-        if sel.any() and pr[sel].mean() > 1e-6 * pr.max():
-            out.append(10 * np.log10(pm[sel].mean() / pr[sel].mean()))
+        sr = (fr >= lo) & (fr < min(hi, f_max))
+        sm = (fm >= lo) & (fm < min(hi, f_max))
+        if sr.any() and pr[sr].mean() > 1e-6 * pr.max():
+            out.append(10 * np.log10(pm[sm].mean() / pr[sr].mean()))
     return np.array(out)
 
 
-def _assert_agree(ref, mod, dt):
+def _assert_agree(ref, mod):
     r, m = ref.force_stats(), mod.force_stats()
     assert m.mean_N == pytest.approx(r.mean_N, rel=0.005)
     assert m.std_N == pytest.approx(r.std_N, rel=0.02)
     assert m.max_N == pytest.approx(r.max_N, rel=0.05)
     assert m.min_N == pytest.approx(r.min_N, rel=0.05, abs=1.0)
     assert abs(m.loss_pct - r.loss_pct) <= 0.1
-    db = _band_db(ref, mod, dt)
+    db = _band_db(ref, mod)
     assert db.size >= 10
     assert np.max(np.abs(db)) < 1.0, db  # spectra overlay within 1 dB in every band to 200 Hz
 
 
 @pytest.mark.parametrize("speed", [250, 300])
-def test_modal_agrees_with_reference_on_en50318(speed):
-    ref, mod = _pair("en50318", QUICK + [f"speed_kmh={speed}"])
-    _assert_agree(ref, mod, 0.001)
+def test_modal_agrees_with_reference_on_en50318_at_the_same_step(speed):
+    """Modes stepped by the reference's HHT rule at the same 1 ms: what differs is only the
+    modal reduction (modes above the cut-off quasi-static, the dropper window)."""
+    ref, mod = _pair("en50318", QUICK + [f"speed_kmh={speed}"], HHT)
+    _assert_agree(ref, mod)
+
+
+def test_modal_at_its_own_step_agrees_with_reference_at_its_own_step_on_en50318():
+    """The bundled settings: exact modal propagation at 1 ms against the reference at 0.5 ms."""
+    ref, mod = _pair("en50318", ["catenary.mesh.element_length_m=0.5", "speed_kmh=300"])
+    assert (ref.scenario.solver.dt_s, mod.scenario.solver.dt_s) == (0.0005, 0.001)
+    _assert_agree(ref, mod)
 
 
 def test_modal_agrees_with_reference_on_seed_hybrid():
     ref, mod = _pair("seed-350-hybrid", SEED_QUICK)
-    _assert_agree(ref, mod, 0.0005)
+    assert (ref.scenario.solver.dt_s, mod.scenario.solver.dt_s) == (0.0005, 0.001)
+    _assert_agree(ref, mod)
     # the strip-centre accelerations too (unfiltered peaks within 5 %)
     a_r = np.abs(ref.raw.collector_accel_ms2).max()
     a_m = np.abs(mod.raw.collector_accel_ms2).max()
@@ -213,12 +230,15 @@ def test_pure_python_path_gives_the_compiled_result(tmp_path):
 
 def test_modal_agrees_with_two_rigid_pantographs_and_irregularities():
     """Several pantographs, the rigid pan-head (roll, stagger), a dropper height error and a
-    positional bump: the same agreement as on the single-pantograph cases."""
+    positional bump: the same agreement as on the single-pantograph cases. Both at 0.5 ms with the
+    modes by the reference's rule: the rear pantograph loses contact here, and the reference's
+    filtered minimum is not converged at 0.5 ms (-3.26 N; -3.93 N at 0.25 ms, where the exact
+    modal scheme gives -4.20 N and -4.31 N at 0.5 ms), so the same rule isolates the modal model."""
     ov = ["catenary.mesh.element_length_m=0.5", "solver.dt_s=0.0005", "pantograph=rigid",
           "pantograph_offsets_m=[0, 60]", "start_m=85", "end_m=260", "section_m=[100, 195]",
           "irregularity={defects: [{span: 3, dropper: 2, height_error_m: 0.01}, "
           "{position_m: 200.0, length_m: 2.0, height_error_m: -0.005}]}"]
-    ref, mod = _pair("seed-350-dsa380", ov)
+    ref, mod = _pair("seed-350-dsa380", ov, HHT)
     for p in range(2):
         r, m = ref.force_stats(p), mod.force_stats(p)
         assert m.mean_N == pytest.approx(r.mean_N, rel=0.005)

@@ -1,0 +1,68 @@
+"""Parts of the modal solver's compiled step: what it skips must not change what it computes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pcenv.config.bundled import load_scenario
+from pcenv.simulate import build_system
+from pcenv.solver import modal as modal_mod
+from pcenv.solver import modal_kernel as kern
+from pcenv.solver.modal import ModalStepper, integrate_modal
+
+SEED_QUICK = ["catenary.mesh.element_length_m=0.5", "end_m=260", "section_m=[100, 250]"]
+
+
+def test_small_interface_solver_matches_lapack_and_refuses_singular_systems():
+    rng = np.random.default_rng(5)
+    for n in (1, 2, 3, 6, 9):
+        A = rng.normal(size=(n, n)) + n * np.eye(n)
+        b = rng.normal(size=n)
+        A_w = np.zeros((12, 12))
+        b_w = np.zeros(12)
+        A_w[:n, :n], b_w[:n] = A, b
+        assert kern._solve_in_place(A_w, b_w, n)
+        assert np.allclose(b_w[:n], np.linalg.solve(A, b), rtol=1e-12, atol=1e-12)
+    P = np.array([[0.0, 1.0], [1.0, 0.0]])  # needs the row exchange
+    b = np.array([2.0, 3.0])
+    assert kern._solve_in_place(P.copy(), b, 2) and np.array_equal(b, [3.0, 2.0])
+    S = np.array([[1.0, 2.0], [2.0, 4.0]])
+    assert not kern._solve_in_place(S, np.ones(2), 2)
+    assert not kern._solve_in_place(np.array([[np.nan]]), np.ones(1), 1)
+
+
+def test_blocks_at_rest_are_skipped_without_changing_the_result():
+    """On the seed line the contact stays on the strips' flat part: the wires' lateral modes are
+    never forced, stay exactly at rest and are skipped; forcing the kernel to step them gives the
+    same bits."""
+    s = load_scenario("seed-350-hybrid", SEED_QUICK)
+    st = ModalStepper(build_system(s), s.solver.dt_s)
+    blk, type_blk = st._mod[-2], st._mod[-1]
+    lateral = int(type_blk[2])
+    st.run(400)
+    live = st._st[-1]
+    assert not live[lateral] and live[int(type_blk[0])]
+    a, b = blk[lateral]
+    assert b > a and np.all(st._st[0][a:b] == 0.0)
+    lam, q = st.lam_c.copy(), st._st[0].copy()
+    st.reset()
+    st._st[-1][:] = True  # every block stepped
+    st.run(400)
+    assert np.array_equal(st.lam_c, lam)
+    assert np.array_equal(st._st[0], q)
+
+
+def test_far_supports_are_interpolated_and_near_ones_exact(monkeypatch):
+    s = load_scenario("en50318", ["catenary.mesh.element_length_m=0.5", "speed_kmh=300"])
+    h, st = integrate_modal(build_system(s), 2.0, s.solver.dt_s)
+    monkeypatch.setattr(modal_mod, "SUPPORT_EVERY_S", 1e-9)  # every support at every record
+    full, _ = integrate_modal(build_system(s), 2.0, s.solver.dt_s)
+    assert np.isfinite(h.support_uplift_m).all()
+    assert np.array_equal(h.contact_force_N, full.contact_force_N)  # records only: the run is the same
+    assert np.max(np.abs(full.support_uplift_m)) > 0.03
+    assert np.abs(h.support_uplift_m - full.support_uplift_m).max() < 1e-4  # 0.1 mm (0.06 mm measured)
+    # within a span of the pantograph (where the maximum uplift is) every record is exact
+    near = np.abs(h.collector_x_m[:, :1] - st._sup_x[None, :]) <= s.catenary.span_length_m
+    assert near.any() and (~near).any()
+    assert np.array_equal(h.support_uplift_m[near], full.support_uplift_m[near])
+    assert h.support_uplift_m.max() == full.support_uplift_m.max()
