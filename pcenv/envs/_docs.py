@@ -17,7 +17,7 @@ ARGUMENTS = {
     "start_m": "leading pantograph's position at t = 0 (m); None: per line (see docs/environments.md)",
     "section_m": "(start, end) evaluation section every pantograph covers (m); None: per line",
     "control_dt_s": "control period (s), a whole multiple of dt_s",
-    "dt_s": "solver time step (s); 0.001 with 0.5 m elements is the fast default (validated: 0.0005 / 0.25 m)",
+    "dt_s": "solver time step (s); 1 ms is the modal solver's own step (its modes stepped in closed form)",
     "element_length_m": "catenary element length (m)",
     "hht_alpha": "HHT-alpha numerical damping, in [-1/3, 0]",
     "defects": "contact-wire height defects: dicts {height_error_m, span, dropper} or {height_error_m, "
@@ -71,12 +71,13 @@ TEMPLATE = """{title}: active pantograph control on the pcenv catenary simulator
 {description}
 
 The physics is the validated pcenv model (finite-element catenary, tension-only droppers, penalty
-contact, HHT-alpha integration with exact active sets), run at 0.5 m elements and dt 1 ms by
-default (0.25 m / 0.5 ms are the validated settings; the faster ones agree within 0.3% in
-contact-force standard deviation on en50318). The solver is the modal one (catenary modes to
-250 Hz plus residual flexibility, agreeing with the full-model reference integrator within 0.5 %
-in the contact-force statistics; docs/benchmarks.md); `stepper_factory=pcenv.envs.stepper.reference_stepper`
-selects the reference integrator.
+contact, exact active sets), run at 0.5 m elements and dt 1 ms by default (the bundled scenarios
+use 0.25 m; 0.5 m agrees within 0.3 % in contact-force standard deviation on en50318). The solver
+is the modal one (catenary modes to 250 Hz stepped in closed form, plus residual flexibility;
+pantographs by HHT-alpha), agreeing with the full-model reference integrator at 0.5 ms within
+0.5 % in the contact-force statistics (docs/benchmarks.md);
+`stepper_factory=pcenv.envs.stepper.reference_stepper` selects the reference integrator (use
+`dt_s=0.0005` with it).
 
 ## Action Space
 

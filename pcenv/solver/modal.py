@@ -26,8 +26,6 @@ compare both solvers.
 from __future__ import annotations
 
 import time
-from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
@@ -36,10 +34,10 @@ from pcenv.solver import modal_kernel as kern
 from pcenv.solver.cache import cached_arrays
 from pcenv.solver.modal_model import CatenaryModalModel, build_modal_model, model_key
 from pcenv.solver.modal_propagator import SCHEMES, coefficients
+from pcenv.solver.modal_surface import surface_table
 from pcenv.solver.reference import RawHistory, check_time_step
 from pcenv.solver.system import CoupledSystem
 
-SURFACE_STEP_M = 1.0e-3
 PROFILE_STEP_M = 5.0e-3
 CHECK_EVERY = 20
 _ERRORS = {
@@ -65,55 +63,6 @@ def modal_model_for(system: CoupledSystem, cutoff_hz: float, residual: bool = Tr
         "modal", key, lambda: build_modal_model(cat, cutoff_hz, residual_reach_m, residual,
                                                 lateral_cutoff_hz=lateral_cutoff_hz).to_arrays(), cache)
     return CatenaryModalModel.from_arrays(arrays, key), hit, time.perf_counter() - t0
-
-
-def _surface_key(pg, j: int) -> str | None:
-    """Disk-cache key of a collector's surface table: the pantograph's parameters, the grid and the
-    source of the pantograph modules that compute the surface (a code change never reuses it)."""
-    params = getattr(pg, "params", None)
-    if params is None:
-        return None
-    import hashlib
-    import inspect
-
-    import pcenv.pantograph as pkg
-
-    h = hashlib.sha256(f"{type(pg).__name__}|{params!r}|{j}|{SURFACE_STEP_M!r}".encode())
-    for mod in sorted(Path(pkg.__file__).parent.glob("*.py")):
-        h.update(mod.read_bytes())
-    h.update(inspect.getsource(_surface_table_build).encode())
-    return h.hexdigest()[:32]
-
-
-@lru_cache(maxsize=32)
-def _surface_table_cached(pg_key, pg, j: int, n_dof: int):
-    key = _surface_key(pg, j)
-    if key is None:
-        return _surface_table_build(pg, j)
-    fields = ("z0", "dz", "nz", "rows", "n0", "h")
-    a, _ = cached_arrays("surface", key, lambda: dict(zip(fields, _surface_table_build(pg, j))))
-    return float(a["z0"]), float(a["dz"]), int(a["nz"]), a["rows"], a["n0"], a["h"]
-
-
-def _surface_table_build(pg, j: int):
-    half = float(pg.lateral_range_m)
-    rows0, n00, _, h0 = pg.surface_point(j, 0.0)
-    zs = np.arange(-half + 1e-6, half - 1e-6 + 0.5 * SURFACE_STEP_M, SURFACE_STEP_M)
-    zs = zs[np.abs(zs) < half]
-    data = [pg.surface_point(j, float(z)) for z in (zs[0], zs[-1], 0.37 * half)]
-    flat = all(np.array_equal(d[0], rows0) and np.array_equal(d[1], n00) and d[3] == h0 for d in data)
-    if flat:
-        return -0.0, 1.0, 1, rows0[None], n00[None], np.array([h0])
-    pts = [pg.surface_point(j, float(z)) for z in zs]
-    rows = np.stack([p[0] for p in pts])
-    n0 = np.stack([p[1] for p in pts])
-    h = np.array([p[3] for p in pts])
-    return float(zs[0]), float(zs[1] - zs[0]), zs.size, rows, n0, h
-
-
-def _surface_table(pg, j: int):
-    key = (type(pg).__name__, repr(getattr(pg, "params", id(pg))))
-    return _surface_table_cached(key, pg, j, pg.n_dof)
 
 
 class ModalStepper:
@@ -194,7 +143,7 @@ class ModalStepper:
         # collectors
         nc = len(sy.collectors)
         nl = max(c.n_dof for c in sy.collectors)
-        tabs = [_surface_table(sy.pantographs[c.pantograph], c.index) for c in sy.collectors]
+        tabs = [surface_table(sy.pantographs[c.pantograph], c.index) for c in sy.collectors]
         nz = max(t[2] for t in tabs)
         tab_rows = np.zeros((nc, nz, 3, nl))
         tab_n0 = np.zeros((nc, nz, 3))
@@ -309,7 +258,7 @@ class ModalStepper:
             e_node, e_type, e_w = np.zeros(10, dtype=np.int64), np.zeros(10, dtype=np.int64), np.zeros(10)
             prow = np.zeros(self._wk[1].shape[1])
             rows, normal = np.zeros_like(self._wk[7]), np.zeros(3)
-            ne, off, _e, _xi, code = kern._geometry(j, float(self._col_x0[j]), np.zeros(nm), p0, False, self._cat,
+            ne, off, _e, _xi, code = kern.geometry(j, float(self._col_x0[j]), np.zeros(nm), p0, False, self._cat,
                                                     self._mod, self._col, e_node, e_type, e_w, prow, rows, normal,
                                                     np.full(5, -1.0))
             if code:
@@ -330,8 +279,9 @@ class ModalStepper:
                 n2, t2, w2, _ = ents[jj]
                 for a in range(node.size):
                     for b in range(n2.size):
-                        s -= lam_c[jj] * w[a] * w2[b] * kern._res(int(node[a]), int(typ[a]), int(n2[b]), int(t2[b]),
-                                                                  md.R_node, int(md.reach_nodes))
+                        r = kern.residual_entry(int(node[a]), int(typ[a]), int(n2[b]), int(t2[b]), md.R_node,
+                                                int(md.reach_nodes))
+                        s -= lam_c[jj] * w[a] * w2[b] * r
             for d in np.flatnonzero(lam_d):
                 s -= lam_d[d] * float(w @ md.R_dr[d, node, typ])
             self._y_ref[j] = (c.static_force_N / c.k_c - (s + offs[j])) / ny
@@ -345,13 +295,12 @@ class ModalStepper:
         v_pred[:] = 0.0
         self._st = (q0, np.zeros(nm), np.zeros(nm), p0, np.zeros(npan), np.zeros(npan), f_m.copy(), fnl_p,
                     np.zeros(nm), np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.bool_),
-                    np.zeros(2, dtype=np.int64), np.zeros((nc, 3)), np.full(nd, np.nan),
+                    np.zeros(3, dtype=np.int64), np.zeros((nc, 3)), np.full(nd, np.nan),
                     np.zeros(nd, dtype=np.int64), self._live(q0, f_m))
         self.step_index = 0
         view = self.u
         for j, c in enumerate(sy.collectors):
             self._st[15][j] = sy.contact_geometry(c, float(self._col_x0[j]), view).normal
-        self.iterations = 0
 
     def _live(self, q0: np.ndarray, f_m: np.ndarray) -> np.ndarray:
         """Blocks of modes not at rest in the initial state."""
@@ -375,6 +324,11 @@ class ModalStepper:
         """(n_collectors, 3): the unit surface normal at each contact in the current state, the
         direction of the contact force ``lam_c`` (its Y component gives the vertical force)."""
         return self._st[15]
+
+    @property
+    def iterations(self) -> int:
+        """Active-set iterations of the last step (0 before the first)."""
+        return int(self._st[14][2])
 
     @property
     def slack_droppers(self) -> int:
@@ -421,7 +375,6 @@ class ModalStepper:
         if code:
             self.step_index = step
             raise SimulationError(_ERRORS[code], step=step, time_s=step * self.dt_s)
-        self.iterations = int(rec[8][rec0 + n_rec - 1]) if n_rec else self.iterations
         self.step_index += int(n_steps)
         return n_rec
 

@@ -1,9 +1,11 @@
 """Compiled step of the modal solver (numba; ``NUMBA_DISABLE_JIT=1`` runs the same code as Python).
 
-One call advances the coupled system by ``n_steps`` HHT-alpha steps: the catenary's modes,
-the pantographs' physical DOFs, and the exact active-set solution of contact and slack
-droppers, exactly as :class:`pcenv.solver.reference.ReferenceStepper` does it on the full
-model (see :mod:`pcenv.solver.modal` for the formulation). Arrays are grouped in tuples
+One call advances the coupled system by ``n_steps`` steps: the catenary's modes (closed form or
+HHT-alpha, :mod:`pcenv.solver.modal_propagator`), the pantographs' physical DOFs (HHT-alpha),
+and the exact active-set solution of contact and slack droppers, as
+:class:`pcenv.solver.reference.ReferenceStepper` does it on the full model (see
+:mod:`pcenv.solver.modal` for the formulation; the passes over the modes are in
+:mod:`pcenv.solver.modal_ops`, the contact geometry in :mod:`pcenv.solver.modal_contact`). Arrays are grouped in tuples
 built by :mod:`pcenv.solver.modal`: ``cat`` (line geometry), ``mod`` (modal catenary),
 ``pan`` (pantograph matrices), ``col`` (collectors), ``st`` (state, updated in place),
 ``wk`` (work arrays) and ``rec`` (records).
@@ -14,380 +16,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-# Reductions may be reassociated (and vectorised); NaN and inf keep their IEEE meaning so that
-# divergence is still detected. Results are bit-identical run to run on one machine and build.
-_FM = {"reassoc", "contract", "nsz", "arcp"}
+from pcenv.solver.modal_contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
+from pcenv.solver.modal_ops import (FM, axpy, dot, dot2, dot3, newmark, predict, project, row_axpy, row_dot,
+                                    solve_in_place, update, update_direct)
 
 # error codes returned by run_steps (0 = fine)
-ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_OFF_STRIP, ERR_OFF_LINE, ERR_NONFINITE, ERR_SINGULAR = 1, 2, 3, 4, 5, 6, 7
+ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_NONFINITE, ERR_SINGULAR = 1, 2, 3, 6, 7
+__all__ = ["run_steps", "geometry", "residual_entry", "solve_in_place", "ERR_CYCLE", "ERR_ITER", "ERR_DIVERGED",
+           "ERR_OFF_STRIP", "ERR_OFF_LINE", "ERR_NONFINITE", "ERR_SINGULAR"]
 
 
-@njit(cache=True, fastmath=_FM)
-def _locate(xn, x):
-    n = xn.size
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if xn[mid] <= x:
-            lo = mid
-        else:
-            hi = mid
-    return lo
-
-
-@njit(cache=True, fastmath=_FM)
-def _stagger(x, span, n_spans, s):
-    pos = x / span
-    k = min(max(float(int(pos)), 0.0), n_spans - 1.0)
-    sign = 1.0 if int(k) % 2 == 0 else -1.0
-    return sign * s * (1.0 - 2.0 * (pos - k))
-
-
-@njit(cache=True, fastmath=_FM)
-def _dot(a, b):
-    """Sum of a[k] b[k] over two 1-D views of equal length (indices from 0: vectorises)."""
-    acc = 0.0
-    for k in range(a.size):
-        acc += a[k] * b[k]
-    return acc
-
-
-@njit(cache=True, fastmath=_FM)
-def _dot2(a, b, c):
-    """(a . b, a . c) in one pass over a."""
-    s1 = 0.0
-    s2 = 0.0
-    for k in range(a.size):
-        s1 += a[k] * b[k]
-        s2 += a[k] * c[k]
-    return s1, s2
-
-
-@njit(cache=True, fastmath=_FM)
-def _axpy(alpha, x, y):
-    """y += alpha x over two 1-D views of equal length."""
-    for k in range(x.size):
-        y[k] += alpha * x[k]
-
-
-@njit(cache=True, fastmath=_FM)
-def _dot3(a, b, c):
-    acc = 0.0
-    for k in range(a.size):
-        acc += a[k] * b[k] * c[k]
-    return acc
-
-
-@njit(cache=True, fastmath=_FM)
-def _row_dot(node, a, vec, type_m0, type_width, type_ptr, phi_rows):
-    w = type_width[a]
-    p = type_ptr[a] + node * w
-    m0 = type_m0[a]
-    return _dot(phi_rows[p:p + w], vec[m0:m0 + w])
-
-
-@njit(cache=True, fastmath=_FM)
-def _row_axpy(node, a, alpha, out, type_m0, type_width, type_ptr, phi_rows):
-    w = type_width[a]
-    p = type_ptr[a] + node * w
-    m0 = type_m0[a]
-    _axpy(alpha, phi_rows[p:p + w], out[m0:m0 + w])
-
-
-@njit(cache=True, fastmath=_FM)
-def _surface(j, z, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, n0):
-    """Linear interpolation of collector j's surface table at lateral z; returns (height, ok)."""
-    nz = tab_nz[j]
-    nl = rows.shape[1]
-    if nz == 1:
-        for r in range(3):
-            n0[r] = tab_n0[j, 0, r]
-            for i in range(nl):
-                rows[r, i] = tab_rows[j, 0, r, i]
-        return tab_h[j, 0], True
-    f = (z - tab_z0[j]) / tab_dz[j]
-    if not (f >= 0.0 and f <= nz - 1):
-        return 0.0, False
-    k = min(int(f), nz - 2)
-    t = f - k
-    for r in range(3):
-        n0[r] = (1 - t) * tab_n0[j, k, r] + t * tab_n0[j, k + 1, r]
-        for i in range(nl):
-            rows[r, i] = (1 - t) * tab_rows[j, k, r, i] + t * tab_rows[j, k + 1, r, i]
-    nn = np.sqrt(n0[0] ** 2 + n0[1] ** 2 + n0[2] ** 2)
-    for r in range(3):
-        n0[r] /= nn
-    return (1 - t) * tab_h[j, k] + t * tab_h[j, k + 1], True
-
-
-@njit(cache=True, fastmath=_FM)
-def _solve_in_place(A, b, n):
-    """Solve A[:n, :n] x = b[:n] by Gaussian elimination with partial pivoting; x replaces b and
-    A is overwritten. The interface systems are a few unknowns, where LAPACK's call costs more
-    than the work. Returns False if the matrix is singular (or not finite)."""
-    for c in range(n):
-        piv = c
-        big = abs(A[c, c])
-        for r in range(c + 1, n):
-            if abs(A[r, c]) > big:
-                piv, big = r, abs(A[r, c])
-        if not (big > 0.0) or not np.isfinite(big):
-            return False
-        if piv != c:
-            for k in range(c, n):
-                A[c, k], A[piv, k] = A[piv, k], A[c, k]
-            b[c], b[piv] = b[piv], b[c]
-        inv = 1.0 / A[c, c]
-        for r in range(c + 1, n):
-            f = A[r, c] * inv
-            if f != 0.0:
-                for k in range(c + 1, n):
-                    A[r, k] -= f * A[c, k]
-                b[r] -= f * b[c]
-    for c in range(n - 1, -1, -1):
-        acc = b[c]
-        for k in range(c + 1, n):
-            acc -= A[c, k] * b[k]
-        b[c] = acc / A[c, c]
-    return True
-
-
-@njit(cache=True, fastmath=_FM)
-def _hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent):
-    """Append the cubic-Hermite entries of element e for DOF types a0 (displacement) and a0 + 1
-    (rotation), weights ``scale * N``; fixed DOFs are left out. Returns the new entry count."""
-    Nv = (N0, N1, N2, N3)
-    for i in range(4):
-        node = e + i // 2
-        a = a0 + i % 2
-        if node_dof[node, a] >= 0:
-            ent_node[n_ent] = node
-            ent_type[n_ent] = a
-            ent_w[n_ent] = scale * Nv[i]
-            n_ent += 1
-    return n_ent
-
-
-@njit(cache=True, fastmath=_FM, inline="always")
-def _geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, prow, rows, normal, lat):
-    """Contact vector of collector j at wire position x (state q, p if use_state).
-
-    Fills the wire entries (node, DOF type, weight), the pantograph row ``prow`` (local DOFs),
-    the surface rows and the normal; returns (n_entries, gap offset, element, xi, ok_code).
-    ``lat`` caches the lateral displacement and rotation of element ``lat[0]``'s nodes in the
-    state q (``lat[0] = -1``: none; the caller resets it when q changes)."""
-    xn, node_dof, nodal, span, n_spans, stag, px0, pdx, pvals, radius, has_w, has_u = cat
-    type_m0, type_width, type_ptr, phi_rows = mod[0], mod[1], mod[2], mod[3]
-    (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h,
-     sensor) = col
-    if not (x >= xn[0] and x <= xn[xn.size - 1]):
-        return 0, 0.0, 0, 0.0, ERR_OFF_LINE
-    e = _locate(xn, x)
-    if e > xn.size - 2:
-        e = xn.size - 2
-    L = xn[e + 1] - xn[e]
-    xi = (x - xn[e]) / L
-    x2 = xi * xi
-    x3 = x2 * xi
-    N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
-    off, nl = col_off[j], col_n[j]
-    lateral = _stagger(x, span, n_spans, stag)
-    if use_state and has_w:
-        if lat[0] != e:
-            lat[1] = _row_dot(e, 2, q, type_m0, type_width, type_ptr, phi_rows)
-            lat[2] = _row_dot(e, 3, q, type_m0, type_width, type_ptr, phi_rows)
-            lat[3] = _row_dot(e + 1, 2, q, type_m0, type_width, type_ptr, phi_rows)
-            lat[4] = _row_dot(e + 1, 3, q, type_m0, type_width, type_ptr, phi_rows)
-            lat[0] = e
-        lateral += N0 * lat[1] + N1 * lat[2] + N2 * lat[3] + N3 * lat[4]
-    h, ok = _surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
-    if not ok:
-        return 0, 0.0, e, xi, ERR_OFF_STRIP
-    if use_state:
-        shift = 0.0
-        for i in range(nl):
-            shift += rows[2, i] * p[off + i]
-        if shift != 0.0:
-            lateral -= shift
-            h, ok = _surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
-            if not ok:
-                return 0, 0.0, e, xi, ERR_OFF_STRIP
-    n_ent = _hermite_entries(e, 0, -normal[1], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, 0)
-    if has_w and normal[2] != 0.0:
-        n_ent = _hermite_entries(e, 2, -normal[2], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent)
-    if has_u and normal[0] != 0.0:
-        for i in range(2):
-            node = e + i
-            if node_dof[node, 4] >= 0:
-                ent_node[n_ent] = node
-                ent_type[n_ent] = 4
-                ent_w[n_ent] = -normal[0] * ((1.0 - xi) if i == 0 else xi)
-                n_ent += 1
-    for i in range(nl):
-        prow[i] = normal[0] * rows[0, i] + normal[1] * rows[1, i] + normal[2] * rows[2, i]
-    height = N0 * nodal[e, 0] + N1 * nodal[e, 1] + N2 * nodal[e, 2] + N3 * nodal[e, 3]
-    if pvals.size:
-        f = (x - px0) / pdx
-        k = min(max(int(f), 0), pvals.size - 2)
-        t = min(max(f - k, 0.0), 1.0)
-        height += (1 - t) * pvals[k] + t * pvals[k + 1]
-    offset = normal[1] * (y_ref[j] + h - height) + radius
-    return n_ent, offset, e, xi, 0
-
-
-@njit(cache=True, fastmath=_FM, inline="always")
-def _newmark(x1, x, v, a, k, c0, c1, c2, c3, c4, c5):
-    """Entry k moves to x1: the Newmark velocity and acceleration follow (HHT-alpha constants)."""
-    dx = x1 - x[k]
-    a_new = c0 * dx - c2 * v[k] - c3 * a[k]
-    v[k] = c1 * dx + c4 * v[k] + c5 * a[k]
-    a[k] = a_new
-    x[k] = x1
-
-
-@njit(cache=True, fastmath=_FM)
-def _res(node_i, a, node_j, b, R_node, reach):
-    d = node_j - node_i
-    if d < -reach or d > reach:
-        return 0.0
-    return R_node[node_i, d + reach, a, b]
-
-
-@njit(cache=True, fastmath=_FM)
-def _project(ne, e_node, e_type, e_w, out, type_m0, type_width, type_ptr, phi_rows):
-    """out = the modal projection of a contact vector (ne entries): one pass per block of modes.
-
-    Entries of the types of one block (v and rv, w and rw, or u) are combined four at a time,
-    so that each mode is written once."""
-    nm = out.size
-    cover = 0
-    for a0 in (0, 2, 4):
-        cover += type_width[a0]
-    if cover != nm:
-        for k in range(nm):
-            out[k] = 0.0
-    for a0 in (0, 2, 4):
-        w = type_width[a0]
-        if w == 0:
-            continue
-        m0 = type_m0[a0]
-        n = 0
-        p0, p1, p2, p3 = 0, 0, 0, 0
-        w0, w1, w2, w3 = 0.0, 0.0, 0.0, 0.0
-        for i in range(ne):
-            a = e_type[i]
-            if a == a0 or (a0 < 4 and a == a0 + 1):
-                pp = type_ptr[a] + e_node[i] * type_width[a]
-                if n == 0:
-                    p0, w0 = pp, e_w[i]
-                elif n == 1:
-                    p1, w1 = pp, e_w[i]
-                elif n == 2:
-                    p2, w2 = pp, e_w[i]
-                elif n == 3:
-                    p3, w3 = pp, e_w[i]
-                n += 1
-        same = a0 == 4 or (type_width[a0 + 1] == w and type_m0[a0 + 1] == m0)
-        if n > 4 or not same:  # general case: zero, then add each entry
-            for k in range(w):
-                out[m0 + k] = 0.0
-            for i in range(ne):
-                a = e_type[i]
-                if a == a0 or (a0 < 4 and a == a0 + 1):
-                    _row_axpy(e_node[i], a, e_w[i], out, type_m0, type_width, type_ptr, phi_rows)
-            continue
-        if n < 2:
-            p1 = p0
-        if n < 3:
-            p2 = p0
-        if n < 4:
-            p3 = p0
-        # slices indexed from 0, so that the compiler knows no index wraps around (and vectorises)
-        _combine4(out[m0:m0 + w], phi_rows[p0:p0 + w], phi_rows[p1:p1 + w], phi_rows[p2:p2 + w],
-                  phi_rows[p3:p3 + w], w0, w1, w2, w3)
-
-
-@njit(cache=True, fastmath=_FM)
-def _combine4(out, r0, r1, r2, r3, w0, w1, w2, w3):
-    for k in range(out.size):
-        out[k] = w0 * r0[k] + w1 * r1[k] + w2 * r2[k] + w3 * r3[k]
-
-
-@njit(cache=True, fastmath=_FM)
-def _predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, sm, gm):
-    """Predictor of a range of modes (1-D views of the coefficient rows and the state), fused
-    with what the interfaces need from it: adds phic_j . q_pred to sm[j] and
-    sum phic_i phic_j gain to gm[i, j] for one or two collectors (ph1 = ph0 when one; nothing
-    is added for more, where the caller sums)."""
-    s0, s1, g00, g01, g11 = 0.0, 0.0, 0.0, 0.0, 0.0
-    for k in range(q.size):  # (the test on the scheme is loop-invariant: the compiler hoists it)
-        if scheme == 0:
-            qp = C0[k] * q[k] + C1[k] * qd[k] + C4[k] * qdd[k] + C2[k] * fnl[k]
-        else:
-            qp = C0[k] * q[k] + C1[k] * qd[k] + C2[k] * fnl[k]
-            v_pred[k] = C4[k] * q[k] + C5[k] * qd[k] + C6[k] * fnl[k]
-        q_pred[k] = qp
-        a, b, g = ph0[k], ph1[k], C3[k]
-        s0 += a * qp
-        s1 += b * qp
-        g00 += a * a * g
-        g01 += a * b * g
-        g11 += b * b * g
-    if nc <= 2:
-        sm[0] += s0
-        gm[0, 0] += g00
-    if nc == 2:
-        sm[1] += s1
-        gm[0, 1] += g01
-        gm[1, 0] += g01
-        gm[1, 1] += g11
-
-
-@njit(cache=True, fastmath=_FM)
-def _update(scheme, C3, C7, q_pred, v_pred, rhs, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
-    """End of the step for a range of modes: each takes its share ``rhs`` of the interface
-    forces; returns the sum of the new displacements (non-finite if any is)."""
-    tot = 0.0
-    if scheme == 0:
-        for k in range(q.size):
-            q1 = q_pred[k] - C3[k] * rhs[k]
-            _newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
-            fnl[k] = -rhs[k]
-            tot += q1
-    else:
-        for k in range(q.size):
-            q1 = q_pred[k] - C3[k] * rhs[k]
-            q[k] = q1
-            qd[k] = v_pred[k] - C7[k] * rhs[k]
-            fnl[k] = -rhs[k]
-            tot += q1
-    return tot
-
-
-@njit(cache=True, fastmath=_FM)
-def _update_direct(scheme, C3, C7, q_pred, v_pred, ph0, ph1, l0, l1, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
-    """:func:`_update` for contact forces alone (one or two collectors, no dropper force): each
-    mode's share ``l0 ph0 + l1 ph1`` is formed on the fly instead of in an array first."""
-    tot = 0.0
-    if scheme == 0:
-        for k in range(q.size):
-            r = l0 * ph0[k] + l1 * ph1[k]
-            q1 = q_pred[k] - C3[k] * r
-            _newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
-            fnl[k] = -r
-            tot += q1
-    else:
-        for k in range(q.size):
-            r = l0 * ph0[k] + l1 * ph1[k]
-            q1 = q_pred[k] - C3[k] * r
-            q[k] = q1
-            qd[k] = v_pred[k] - C7[k] * r
-            fnl[k] = -r
-            tot += q1
-    return tot
-
-
-@njit(cache=True, fastmath=_FM)
+@njit(cache=True, fastmath=FM)
 def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f_extra_p, drop_window,
               check_every, max_iter, record_every, rec0):
     """Advance n_steps; returns (error code, step at which it occurred, records written)."""
@@ -422,7 +61,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         fex_m[fm0:fm1] = 0.0
         fex_p[:] = f_extra_p
         for j in range(nc):
-            ne, off, e, xi, code = _geometry(j, x_all[j], q, p, True, cat, mod, col, ent_node[j], ent_type[j],
+            ne, off, e, xi, code = geometry(j, x_all[j], q, p, True, cat, mod, col, ent_node[j], ent_type[j],
                                              ent_w[j], prow_all[j], rows, normal, lat_c[j])
             if code != 0:
                 return code, step, n_rec
@@ -434,15 +73,15 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if mu[j] > 0.0 and lam_c[j] > 0.0 and has_u:
                 fr = mu[j] * lam_c[j]
                 live[type_blk[4]] = True
-                _row_axpy(e, 4, fr * (1.0 - xi), fex_m, type_m0, type_width, type_ptr, phi_rows)
-                _row_axpy(e + 1, 4, fr * xi, fex_m, type_m0, type_width, type_ptr, phi_rows)
+                row_axpy(e, 4, fr * (1.0 - xi), fex_m, type_m0, type_width, type_ptr, phi_rows)
+                row_axpy(e + 1, 4, fr * xi, fex_m, type_m0, type_width, type_ptr, phi_rows)
                 for i in range(col_n[j]):
                     fex_p[col_off[j] + i] -= fr * rows[0, i]
             elif mu[j] > 0.0 and lam_c[j] > 0.0:
                 for i in range(col_n[j]):
                     fex_p[col_off[j] + i] -= mu[j] * lam_c[j] * rows[0, i]
             # modal projection of the contact vector
-            _project(ne, ent_node[j], ent_type[j], ent_w[j], phic[j], type_m0, type_width, type_ptr, phi_rows)
+            project(ne, ent_node[j], ent_type[j], ent_w[j], phic[j], type_m0, type_width, type_ptr, phi_rows)
         # --- predictor (no interface forces of this step; see pcenv.solver.modal_propagator)
         # modes of a block that has never been forced are at rest and stay there: skipped
         for j in range(nc):
@@ -456,14 +95,14 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 continue
             k0, k1 = blk[b, 0], blk[b, 1]
             j1 = 1 if nc == 2 else 0
-            _predict(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1], coef[4, k0:k1],
+            predict(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1], coef[4, k0:k1],
                      coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], q_pred[k0:k1],
                      v_pred[k0:k1], phic[0, k0:k1], phic[j1, k0:k1], sm, gm)
             if nc > 2:
                 for i in range(nc):
-                    sm[i] += _dot(phic[i, k0:k1], q_pred[k0:k1])
+                    sm[i] += dot(phic[i, k0:k1], q_pred[k0:k1])
                     for jj in range(i, nc):
-                        gm[i, jj] += _dot3(phic[i, k0:k1], phic[jj, k0:k1], gain[k0:k1])
+                        gm[i, jj] += dot3(phic[i, k0:k1], phic[jj, k0:k1], gain[k0:k1])
                         if jj != i:
                             gm[jj, i] = gm[i, jj]
         for k in range(fm0, fm1):  # friction's known force of this step, on the axial modes
@@ -505,7 +144,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         for ii in range(nc, n_i):
             d = cand[ii]
             m0, m1 = phid_m0[d], phid_m1[d]
-            s_pred[ii] = _dot(phid[d, m0:m1], q_pred[m0:m1])
+            s_pred[ii] = dot(phid[d, m0:m1], q_pred[m0:m1])
             kap[ii] = -drop_k[d]
             sig[ii] = -1.0
             o_all[ii] = drop_off[d]
@@ -534,8 +173,8 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 acc += scale * pa
                 for ei in range(n_ent[i]):
                     for ej in range(n_ent[jj]):
-                        acc += ent_w[i, ei] * ent_w[jj, ej] * _res(ent_node[i, ei], ent_type[i, ei], ent_node[jj, ej],
-                                                                  ent_type[jj, ej], R_node, reach)
+                        acc += ent_w[i, ei] * ent_w[jj, ej] * residual_entry(
+                            ent_node[i, ei], ent_type[i, ei], ent_node[jj, ej], ent_type[jj, ej], R_node, reach)
                 G[i, jj] = acc
                 G[jj, i] = acc
         for ii in range(nc, n_i):
@@ -567,7 +206,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                         ic = alist[c]
                         lhs[r, c] = kap[ir] * G[ir, ic] + (1.0 if r == c else 0.0)
                     bvec[r] = kap[ir] * (s_pred[ir] + o_all[ir])
-                if not _solve_in_place(lhs, bvec, na):
+                if not solve_in_place(lhs, bvec, na):
                     return ERR_SINGULAR, step, n_rec
                 for r in range(na):
                     lam[alist[r]] = bvec[r]
@@ -623,7 +262,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 rhs_m[k] = 0.0
             for j in range(nc):
                 if lam[j] != 0.0:
-                    _axpy(lam[j], phic[j], rhs_m)
+                    axpy(lam[j], phic[j], rhs_m)
         for d in range(nd):
             lam_d[d] = 0.0
             act_d[d] = False
@@ -633,7 +272,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             act_d[d] = act[ii]
             if lam[ii] != 0.0:
                 m0, m1 = phid_m0[d], phid_m1[d]
-                _axpy(lam[ii], phid[d, m0:m1], rhs_m[m0:m1])
+                axpy(lam[ii], phid[d, m0:m1], rhs_m[m0:m1])
                 for b in range(blk.shape[0]):
                     if blk[b, 0] < m1 and blk[b, 1] > m0:
                         live[b] = True
@@ -651,11 +290,11 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 continue
             k0, k1 = blk[b, 0], blk[b, 1]
             if direct:
-                tot += _update_direct(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
+                tot += update_direct(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
                                       phic[0, k0:k1], phic[nc - 1, k0:k1], lam[0], lam[1] if nc == 2 else 0.0,
                                       q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
             else:
-                tot += _update(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1], rhs_m[k0:k1],
+                tot += update(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1], rhs_m[k0:k1],
                                q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
         for k in range(fm0, fm1):
             fex_m_prev[k] = fex_m[k]
@@ -666,7 +305,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             for j in range(nc):
                 acc += lam[j] * ypan[j, i]
             p1 = p_pred[i] - scale * acc
-            _newmark(p1, p, pd, pdd, i, c0, c1, c2, c3, c4, c5)
+            newmark(p1, p, pd, pdd, i, c0, c1, c2, c3, c4, c5)
             fnl_p[i] = -rhs_p[i]
             fex_p_prev[i] = fex_p[i]
             if not np.isfinite(p1):
@@ -680,6 +319,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         if pmax > 10.0 or smax > 10.0:
             return 3, step, n_rec
         counters[0] += iters
+        counters[2] = iters
         # --- droppers away from the collectors: check them every few steps, flag the ones near slack
         if check_every > 0 and step % check_every == 0:
             for d in range(nd):
@@ -696,7 +336,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 if next_d[d] > step:
                     continue
                 m0, m1 = phid_m0[d], phid_m1[d]
-                s, sd = _dot2(phid[d, m0:m1], q[m0:m1], qd[m0:m1])
+                s, sd = dot2(phid[d, m0:m1], q[m0:m1], qd[m0:m1])
                 for j in range(nc):
                     for ei in range(n_ent[j]):
                         s -= lam_c[j] * ent_w[j, ei] * R_dr[d, ent_node[j, ei], ent_type[j, ei]]
@@ -725,7 +365,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         for j in range(nc):
             if not has_w and tab_nz[j] == 1:
                 continue
-            ne, off, e, xi, code = _geometry(j, x_all[j], q, p, True, cat, mod, col, ent_node[j], ent_type[j],
+            ne, off, e, xi, code = geometry(j, x_all[j], q, p, True, cat, mod, col, ent_node[j], ent_type[j],
                                              ent_w[j], prow_all[j], rows, normal, lat_c[j])
             n_ent[j] = ne
             for c in range(3):
@@ -762,10 +402,11 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                         r_sup[r, si] = np.nan
                         continue
                 nd_s = sup_nodes[si]
-                u_s = _row_dot(nd_s, 0, q, type_m0, type_width, type_ptr, phi_rows)
+                u_s = row_dot(nd_s, 0, q, type_m0, type_width, type_ptr, phi_rows)
                 for j in range(nc):
                     for ei in range(n_ent[j]):
-                        u_s -= lam_c[j] * ent_w[j, ei] * _res(nd_s, 0, ent_node[j, ei], ent_type[j, ei], R_node, reach)
+                        u_s -= lam_c[j] * ent_w[j, ei] * residual_entry(nd_s, 0, ent_node[j, ei], ent_type[j, ei],
+                                                                        R_node, reach)
                 for d in range(nd):
                     if lam_d[d] != 0.0:
                         u_s -= lam_d[d] * R_dr[d, nd_s, 0]

@@ -1,4 +1,5 @@
-"""Parts of the modal solver's compiled step: what it skips must not change what it computes."""
+"""Parts of the modal solver's compiled step (pcenv/solver/modal_kernel.py, modal_ops.py): what it
+skips must not change what it computes."""
 
 from __future__ import annotations
 
@@ -7,8 +8,8 @@ import numpy as np
 from pcenv.config.bundled import load_scenario
 from pcenv.simulate import build_system
 from pcenv.solver import modal as modal_mod
-from pcenv.solver import modal_kernel as kern
 from pcenv.solver.modal import ModalStepper, integrate_modal
+from pcenv.solver.modal_ops import solve_in_place
 
 SEED_QUICK = ["catenary.mesh.element_length_m=0.5", "end_m=260", "section_m=[100, 250]"]
 
@@ -21,14 +22,14 @@ def test_small_interface_solver_matches_lapack_and_refuses_singular_systems():
         A_w = np.zeros((12, 12))
         b_w = np.zeros(12)
         A_w[:n, :n], b_w[:n] = A, b
-        assert kern._solve_in_place(A_w, b_w, n)
+        assert solve_in_place(A_w, b_w, n)
         assert np.allclose(b_w[:n], np.linalg.solve(A, b), rtol=1e-12, atol=1e-12)
     P = np.array([[0.0, 1.0], [1.0, 0.0]])  # needs the row exchange
     b = np.array([2.0, 3.0])
-    assert kern._solve_in_place(P.copy(), b, 2) and np.array_equal(b, [3.0, 2.0])
+    assert solve_in_place(P.copy(), b, 2) and np.array_equal(b, [3.0, 2.0])
     S = np.array([[1.0, 2.0], [2.0, 4.0]])
-    assert not kern._solve_in_place(S, np.ones(2), 2)
-    assert not kern._solve_in_place(np.array([[np.nan]]), np.ones(1), 1)
+    assert not solve_in_place(S, np.ones(2), 2)
+    assert not solve_in_place(np.array([[np.nan]]), np.ones(1), 1)
 
 
 def test_blocks_at_rest_are_skipped_without_changing_the_result():

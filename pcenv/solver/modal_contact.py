@@ -1,0 +1,150 @@
+"""Contact geometry of the modal solver's compiled step (numba): where each collector touches the
+wire, its contact vector (wire entries, pantograph row, normal) and the gap offset, and the
+residual flexibility's band lookup."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from pcenv.solver.modal_ops import FM, row_dot
+
+ERR_OFF_STRIP, ERR_OFF_LINE = 4, 5
+
+
+@njit(cache=True, fastmath=FM)
+def locate(xn, x):
+    n = xn.size
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if xn[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True, fastmath=FM)
+def stagger(x, span, n_spans, s):
+    pos = x / span
+    k = min(max(float(int(pos)), 0.0), n_spans - 1.0)
+    sign = 1.0 if int(k) % 2 == 0 else -1.0
+    return sign * s * (1.0 - 2.0 * (pos - k))
+
+
+@njit(cache=True, fastmath=FM)
+def surface(j, z, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, n0):
+    """Linear interpolation of collector j's surface table at lateral z; returns (height, ok)."""
+    nz = tab_nz[j]
+    nl = rows.shape[1]
+    if nz == 1:
+        for r in range(3):
+            n0[r] = tab_n0[j, 0, r]
+            for i in range(nl):
+                rows[r, i] = tab_rows[j, 0, r, i]
+        return tab_h[j, 0], True
+    f = (z - tab_z0[j]) / tab_dz[j]
+    if not (f >= 0.0 and f <= nz - 1):
+        return 0.0, False
+    k = min(int(f), nz - 2)
+    t = f - k
+    for r in range(3):
+        n0[r] = (1 - t) * tab_n0[j, k, r] + t * tab_n0[j, k + 1, r]
+        for i in range(nl):
+            rows[r, i] = (1 - t) * tab_rows[j, k, r, i] + t * tab_rows[j, k + 1, r, i]
+    nn = np.sqrt(n0[0] ** 2 + n0[1] ** 2 + n0[2] ** 2)
+    for r in range(3):
+        n0[r] /= nn
+    return (1 - t) * tab_h[j, k] + t * tab_h[j, k + 1], True
+
+
+@njit(cache=True, fastmath=FM)
+def hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent):
+    """Append the cubic-Hermite entries of element e for DOF types a0 (displacement) and a0 + 1
+    (rotation), weights ``scale * N``; fixed DOFs are left out. Returns the new entry count."""
+    Nv = (N0, N1, N2, N3)
+    for i in range(4):
+        node = e + i // 2
+        a = a0 + i % 2
+        if node_dof[node, a] >= 0:
+            ent_node[n_ent] = node
+            ent_type[n_ent] = a
+            ent_w[n_ent] = scale * Nv[i]
+            n_ent += 1
+    return n_ent
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, prow, rows, normal, lat):
+    """Contact vector of collector j at wire position x (state q, p if use_state).
+
+    Fills the wire entries (node, DOF type, weight), the pantograph row ``prow`` (local DOFs),
+    the surface rows and the normal; returns (n_entries, gap offset, element, xi, ok_code).
+    ``lat`` caches the lateral displacement and rotation of element ``lat[0]``'s nodes in the
+    state q (``lat[0] = -1``: none; the caller resets it when q changes)."""
+    xn, node_dof, nodal, span, n_spans, stag, px0, pdx, pvals, radius, has_w, has_u = cat
+    type_m0, type_width, type_ptr, phi_rows = mod[0], mod[1], mod[2], mod[3]
+    (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h,
+     sensor) = col
+    if not (x >= xn[0] and x <= xn[xn.size - 1]):
+        return 0, 0.0, 0, 0.0, ERR_OFF_LINE
+    e = locate(xn, x)
+    if e > xn.size - 2:
+        e = xn.size - 2
+    L = xn[e + 1] - xn[e]
+    xi = (x - xn[e]) / L
+    x2 = xi * xi
+    x3 = x2 * xi
+    N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
+    off, nl = col_off[j], col_n[j]
+    lateral = stagger(x, span, n_spans, stag)
+    if use_state and has_w:
+        if lat[0] != e:
+            lat[1] = row_dot(e, 2, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[2] = row_dot(e, 3, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[3] = row_dot(e + 1, 2, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[4] = row_dot(e + 1, 3, q, type_m0, type_width, type_ptr, phi_rows)
+            lat[0] = e
+        lateral += N0 * lat[1] + N1 * lat[2] + N2 * lat[3] + N3 * lat[4]
+    h, ok = surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
+    if not ok:
+        return 0, 0.0, e, xi, ERR_OFF_STRIP
+    if use_state:
+        shift = 0.0
+        for i in range(nl):
+            shift += rows[2, i] * p[off + i]
+        if shift != 0.0:
+            lateral -= shift
+            h, ok = surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
+            if not ok:
+                return 0, 0.0, e, xi, ERR_OFF_STRIP
+    n_ent = hermite_entries(e, 0, -normal[1], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, 0)
+    if has_w and normal[2] != 0.0:
+        n_ent = hermite_entries(e, 2, -normal[2], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent)
+    if has_u and normal[0] != 0.0:
+        for i in range(2):
+            node = e + i
+            if node_dof[node, 4] >= 0:
+                ent_node[n_ent] = node
+                ent_type[n_ent] = 4
+                ent_w[n_ent] = -normal[0] * ((1.0 - xi) if i == 0 else xi)
+                n_ent += 1
+    for i in range(nl):
+        prow[i] = normal[0] * rows[0, i] + normal[1] * rows[1, i] + normal[2] * rows[2, i]
+    height = N0 * nodal[e, 0] + N1 * nodal[e, 1] + N2 * nodal[e, 2] + N3 * nodal[e, 3]
+    if pvals.size:
+        f = (x - px0) / pdx
+        k = min(max(int(f), 0), pvals.size - 2)
+        t = min(max(f - k, 0.0), 1.0)
+        height += (1 - t) * pvals[k] + t * pvals[k + 1]
+    offset = normal[1] * (y_ref[j] + h - height) + radius
+    return n_ent, offset, e, xi, 0
+
+
+@njit(cache=True, fastmath=FM)
+def residual_entry(node_i, a, node_j, b, R_node, reach):
+    d = node_j - node_i
+    if d < -reach or d > reach:
+        return 0.0
+    return R_node[node_i, d + reach, a, b]

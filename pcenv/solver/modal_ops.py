@@ -1,0 +1,240 @@
+"""Vector passes of the modal solver's compiled step (numba): dot products over mode ranges, the
+projection of a contact vector on the modes, the predictor and update of every mode, the small
+dense solve of the interface forces. Views are indexed from 0 so that the compiler knows no index
+wraps around (and vectorises)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+# Reductions may be reassociated (and vectorised); NaN and inf keep their IEEE meaning so that
+# divergence is still detected. Results are bit-identical run to run on one machine and build.
+FM = {"reassoc", "contract", "nsz", "arcp"}
+
+
+@njit(cache=True, fastmath=FM)
+def dot(a, b):
+    """Sum of a[k] b[k] over two 1-D views of equal length (indices from 0: vectorises)."""
+    acc = 0.0
+    for k in range(a.size):
+        acc += a[k] * b[k]
+    return acc
+
+
+@njit(cache=True, fastmath=FM)
+def dot2(a, b, c):
+    """(a . b, a . c) in one pass over a."""
+    s1 = 0.0
+    s2 = 0.0
+    for k in range(a.size):
+        s1 += a[k] * b[k]
+        s2 += a[k] * c[k]
+    return s1, s2
+
+
+@njit(cache=True, fastmath=FM)
+def axpy(alpha, x, y):
+    """y += alpha x over two 1-D views of equal length."""
+    for k in range(x.size):
+        y[k] += alpha * x[k]
+
+
+@njit(cache=True, fastmath=FM)
+def dot3(a, b, c):
+    acc = 0.0
+    for k in range(a.size):
+        acc += a[k] * b[k] * c[k]
+    return acc
+
+
+@njit(cache=True, fastmath=FM)
+def row_dot(node, a, vec, type_m0, type_width, type_ptr, phi_rows):
+    w = type_width[a]
+    p = type_ptr[a] + node * w
+    m0 = type_m0[a]
+    return dot(phi_rows[p:p + w], vec[m0:m0 + w])
+
+
+@njit(cache=True, fastmath=FM)
+def row_axpy(node, a, alpha, out, type_m0, type_width, type_ptr, phi_rows):
+    w = type_width[a]
+    p = type_ptr[a] + node * w
+    m0 = type_m0[a]
+    axpy(alpha, phi_rows[p:p + w], out[m0:m0 + w])
+
+
+@njit(cache=True, fastmath=FM)
+def solve_in_place(A, b, n):
+    """Solve A[:n, :n] x = b[:n] by Gaussian elimination with partial pivoting; x replaces b and
+    A is overwritten. The interface systems are a few unknowns, where LAPACK's call costs more
+    than the work. Returns False if the matrix is singular (or not finite)."""
+    for c in range(n):
+        piv = c
+        big = abs(A[c, c])
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > big:
+                piv, big = r, abs(A[r, c])
+        if not (big > 0.0) or not np.isfinite(big):
+            return False
+        if piv != c:
+            for k in range(c, n):
+                A[c, k], A[piv, k] = A[piv, k], A[c, k]
+            b[c], b[piv] = b[piv], b[c]
+        inv = 1.0 / A[c, c]
+        for r in range(c + 1, n):
+            f = A[r, c] * inv
+            if f != 0.0:
+                for k in range(c + 1, n):
+                    A[r, k] -= f * A[c, k]
+                b[r] -= f * b[c]
+    for c in range(n - 1, -1, -1):
+        acc = b[c]
+        for k in range(c + 1, n):
+            acc -= A[c, k] * b[k]
+        b[c] = acc / A[c, c]
+    return True
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def newmark(x1, x, v, a, k, c0, c1, c2, c3, c4, c5):
+    """Entry k moves to x1: the Newmark velocity and acceleration follow (HHT-alpha constants)."""
+    dx = x1 - x[k]
+    a_new = c0 * dx - c2 * v[k] - c3 * a[k]
+    v[k] = c1 * dx + c4 * v[k] + c5 * a[k]
+    a[k] = a_new
+    x[k] = x1
+
+
+@njit(cache=True, fastmath=FM)
+def project(ne, e_node, e_type, e_w, out, type_m0, type_width, type_ptr, phi_rows):
+    """out = the modal projection of a contact vector (ne entries): one pass per block of modes.
+
+    Entries of the types of one block (v and rv, w and rw, or u) are combined four at a time,
+    so that each mode is written once."""
+    nm = out.size
+    cover = 0
+    for a0 in (0, 2, 4):
+        cover += type_width[a0]
+    if cover != nm:
+        for k in range(nm):
+            out[k] = 0.0
+    for a0 in (0, 2, 4):
+        w = type_width[a0]
+        if w == 0:
+            continue
+        m0 = type_m0[a0]
+        n = 0
+        p0, p1, p2, p3 = 0, 0, 0, 0
+        w0, w1, w2, w3 = 0.0, 0.0, 0.0, 0.0
+        for i in range(ne):
+            a = e_type[i]
+            if a == a0 or (a0 < 4 and a == a0 + 1):
+                pp = type_ptr[a] + e_node[i] * type_width[a]
+                if n == 0:
+                    p0, w0 = pp, e_w[i]
+                elif n == 1:
+                    p1, w1 = pp, e_w[i]
+                elif n == 2:
+                    p2, w2 = pp, e_w[i]
+                elif n == 3:
+                    p3, w3 = pp, e_w[i]
+                n += 1
+        same = a0 == 4 or (type_width[a0 + 1] == w and type_m0[a0 + 1] == m0)
+        if n > 4 or not same:  # general case: zero, then add each entry
+            for k in range(w):
+                out[m0 + k] = 0.0
+            for i in range(ne):
+                a = e_type[i]
+                if a == a0 or (a0 < 4 and a == a0 + 1):
+                    row_axpy(e_node[i], a, e_w[i], out, type_m0, type_width, type_ptr, phi_rows)
+            continue
+        if n < 2:
+            p1 = p0
+        if n < 3:
+            p2 = p0
+        if n < 4:
+            p3 = p0
+        # slices indexed from 0, so that the compiler knows no index wraps around (and vectorises)
+        combine4(out[m0:m0 + w], phi_rows[p0:p0 + w], phi_rows[p1:p1 + w], phi_rows[p2:p2 + w],
+                  phi_rows[p3:p3 + w], w0, w1, w2, w3)
+
+
+@njit(cache=True, fastmath=FM)
+def combine4(out, r0, r1, r2, r3, w0, w1, w2, w3):
+    for k in range(out.size):
+        out[k] = w0 * r0[k] + w1 * r1[k] + w2 * r2[k] + w3 * r3[k]
+
+
+@njit(cache=True, fastmath=FM)
+def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, sm, gm):
+    """Predictor of a range of modes (1-D views of the coefficient rows and the state), fused
+    with what the interfaces need from it: adds phic_j . q_pred to sm[j] and
+    sum phic_i phic_j gain to gm[i, j] for one or two collectors (ph1 = ph0 when one; nothing
+    is added for more, where the caller sums)."""
+    s0, s1, g00, g01, g11 = 0.0, 0.0, 0.0, 0.0, 0.0
+    for k in range(q.size):  # (the test on the scheme is loop-invariant: the compiler hoists it)
+        if scheme == 0:
+            qp = C0[k] * q[k] + C1[k] * qd[k] + C4[k] * qdd[k] + C2[k] * fnl[k]
+        else:
+            qp = C0[k] * q[k] + C1[k] * qd[k] + C2[k] * fnl[k]
+            v_pred[k] = C4[k] * q[k] + C5[k] * qd[k] + C6[k] * fnl[k]
+        q_pred[k] = qp
+        a, b, g = ph0[k], ph1[k], C3[k]
+        s0 += a * qp
+        s1 += b * qp
+        g00 += a * a * g
+        g01 += a * b * g
+        g11 += b * b * g
+    if nc <= 2:
+        sm[0] += s0
+        gm[0, 0] += g00
+    if nc == 2:
+        sm[1] += s1
+        gm[0, 1] += g01
+        gm[1, 0] += g01
+        gm[1, 1] += g11
+
+
+@njit(cache=True, fastmath=FM)
+def update(scheme, C3, C7, q_pred, v_pred, rhs, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
+    """End of the step for a range of modes: each takes its share ``rhs`` of the interface
+    forces; returns the sum of the new displacements (non-finite if any is)."""
+    tot = 0.0
+    if scheme == 0:
+        for k in range(q.size):
+            q1 = q_pred[k] - C3[k] * rhs[k]
+            newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
+            fnl[k] = -rhs[k]
+            tot += q1
+    else:
+        for k in range(q.size):
+            q1 = q_pred[k] - C3[k] * rhs[k]
+            q[k] = q1
+            qd[k] = v_pred[k] - C7[k] * rhs[k]
+            fnl[k] = -rhs[k]
+            tot += q1
+    return tot
+
+
+@njit(cache=True, fastmath=FM)
+def update_direct(scheme, C3, C7, q_pred, v_pred, ph0, ph1, l0, l1, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
+    """:func:`_update` for contact forces alone (one or two collectors, no dropper force): each
+    mode's share ``l0 ph0 + l1 ph1`` is formed on the fly instead of in an array first."""
+    tot = 0.0
+    if scheme == 0:
+        for k in range(q.size):
+            r = l0 * ph0[k] + l1 * ph1[k]
+            q1 = q_pred[k] - C3[k] * r
+            newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
+            fnl[k] = -r
+            tot += q1
+    else:
+        for k in range(q.size):
+            r = l0 * ph0[k] + l1 * ph1[k]
+            q1 = q_pred[k] - C3[k] * r
+            q[k] = q1
+            qd[k] = v_pred[k] - C7[k] * r
+            fnl[k] = -r
+            tot += q1
+    return tot
