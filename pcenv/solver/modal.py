@@ -33,7 +33,7 @@ from pcenv.errors import ConfigError, SimulationError
 from pcenv.solver import modal_kernel as kern
 from pcenv.solver.cache import cached_arrays
 from pcenv.solver.modal_model import CatenaryModalModel, build_modal_model, model_key
-from pcenv.solver.modal_propagator import SCHEMES, coefficients
+from pcenv.solver.modal_propagator import SCHEMES, coefficients, exact_state_step
 from pcenv.solver.modal_surface import surface_table
 from pcenv.solver.reference import RawHistory, check_time_step
 from pcenv.solver.system import CoupledSystem
@@ -110,9 +110,19 @@ class ModalStepper:
         Mp, Cp, Kp = (np.asarray(X[sl, sl].toarray()) for X in (sy.M, sy.C, sy.K))
         Ap = c0 * Mp + (1 + alpha) * (c1 * Cp + Kp)
         Ap_inv = np.linalg.inv(Ap)
-        self._pan = (Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
+        # with the exact scheme the pantographs are stepped in closed form too (HHT-alpha at 1 ms
+        # puts a 111 Hz strip mode 7 % low); HHT-alpha if the mass matrix cannot be inverted
+        exact_p = (np.zeros((0, 0)),) * 6
+        self.pantograph_scheme = "hht"
+        if self.scheme == "exact":
+            try:
+                exact_p = exact_state_step(Mp, Cp, Kp, h)
+                self.pantograph_scheme = "exact"
+            except np.linalg.LinAlgError:
+                pass
+        self._pan = (self.pantograph_scheme == "exact", Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
                      c2 * Mp + (alpha - (1 + alpha) * c4) * Cp, c3 * Mp - (1 + alpha) * c5 * Cp,
-                     np.ascontiguousarray(Ap_inv.T), np.zeros(sy.n_dof - n_cat))
+                     np.ascontiguousarray(Ap_inv.T), np.zeros(sy.n_dof - n_cat)) + tuple(exact_p)
         # line geometry
         geo = cat.geo
         nodal = np.ascontiguousarray(cat._element_tables[3], dtype=float)
@@ -175,7 +185,8 @@ class ModalStepper:
                     np.zeros(ni), np.zeros(ni), np.zeros(ni, dtype=np.bool_), np.zeros(ni, dtype=np.bool_),
                     np.zeros((self.max_iter + 1, ni), dtype=np.bool_), np.zeros(ni), np.zeros((ni, ni)),
                     np.zeros(ni), np.zeros(nc), np.zeros(nm), np.zeros(nc), np.zeros((nc, nc)),
-                    np.full((nc, 5), -1.0), np.zeros((nc, npan)))
+                    np.full((nc, 5), -1.0), np.zeros((nc, npan)), np.zeros((nc, npan)), np.zeros(npan),
+                    np.zeros(npan), np.zeros(npan))
         sup = cat.support_uplift_dofs
         node_of_v = {int(d): i for i, d in enumerate(md.node_dof[:, 0]) if d >= 0}
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)
@@ -246,7 +257,7 @@ class ModalStepper:
         md, n_cat = self.model, self.n_cat
         nm, npan, nc = md.n_modes, sy.n_dof - n_cat, len(sy.collectors)
         nd = md.phid.shape[0]
-        self._pan = self._pan[:5] + (sy.f_const[n_cat:].copy(),)
+        self._pan = self._pan[:6] + (sy.f_const[n_cat:].copy(),) + self._pan[7:]
         p0 = u0[n_cat:].copy()
         lam_c = np.array([c.static_force_N for c in sy.collectors])
         lam_d = sy.initial_dropper_force.copy()
@@ -289,7 +300,7 @@ class ModalStepper:
         for j, c in enumerate(sy.collectors):
             o = c.dof_offset - n_cat
             fnl_p[o:o + c.n_dof] -= lam_c[j] * prows[j][:c.n_dof]
-        lat_cache, q_pred, v_pred = self._wk[-2], self._wk[9], self._wk[-5]
+        lat_cache, q_pred, v_pred = self._wk[33], self._wk[9], self._wk[30]
         lat_cache[:, 0] = -1.0  # no cached lateral rows of the old state
         q_pred[:] = 0.0  # blocks at rest are skipped by the kernel: no stale predictions there
         v_pred[:] = 0.0

@@ -34,13 +34,15 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
     (type_m0, type_width, type_ptr, phi_rows, coef, scheme, reach, R_node, phid, phid_m0, phid_m1,
      Gdd, HR, R_dr, drop_x, drop_k, drop_off, blk, type_blk) = mod
     gain = coef[3]  # modal response to the end-of-step force (the interface flexibility's modal part)
-    Ap_inv, Rup, Rvp, Rap, Apt, fconst_p = pan  # Apt: A_p^-1 transposed (its rows: what a contact force excites)
+    # pantographs: HHT-alpha (Apt: A_p^-1 transposed, its rows what a contact force excites) or, with
+    # pexact, the closed-form step of x = [p, v]: x1 = Phi x + G0 F_n + G1 F_{n+1} (first-order hold)
+    pexact, Ap_inv, Rup, Rvp, Rap, Apt, fconst_p, Phi, G0, G1, MinvK, MinvC, Minv = pan
     (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, sensor) = col
     (q, qd, qdd, p, pd, pdd, fnl_m, fnl_p, fex_m_prev, fex_p_prev, lam_c, lam_d, act_d, flag_d, counters,
      nrm_last, rate_d, next_d, live) = st
     (phic, prow_all, ent_node, ent_type, ent_w, n_ent, offs, rows, normal, q_pred, p_pred, rhs_m, rhs_p,
      fex_m, fex_p, cand, alist, s_pred, s_cur, G, kap, sig, o_all, act, act_new, seen, lam, lhs, bvec,
-     x_all, v_pred, sm, gm, lat_c, ypan) = wk
+     x_all, v_pred, sm, gm, lat_c, ypan, yvel, pv_pred, f_n, f_k) = wk
     (r_t, r_x, r_f, r_fxyz, r_disp, r_acc, r_sup, r_slack, r_iter, sup_nodes, sup_x, sup_every) = rec
     nc = col_x0.size
     nd = drop_x.size
@@ -112,16 +114,29 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 sm[j] += phic[j, k] * dq
             if scheme != 0:
                 v_pred[k] += coef[7, k] * fex_m[k] + coef[6, k] * fex_m_prev[k]
-        for i in range(npan):
-            acc = fconst_p[i] - alpha * fnl_p[i] + (1 + alpha) * fex_p[i] - alpha * fex_p_prev[i]
-            for l in range(npan):
-                acc += Rup[i, l] * p[l] + Rvp[i, l] * pd[l] + Rap[i, l] * pdd[l]
-            rhs_p[i] = acc
-        for i in range(npan):
-            acc = 0.0
-            for l in range(npan):
-                acc += Ap_inv[i, l] * rhs_p[l]
-            p_pred[i] = acc
+        if pexact:
+            for i in range(npan):
+                f_n[i] = fconst_p[i] + fex_p_prev[i] + fnl_p[i]  # every force at the start of the step
+                f_k[i] = fconst_p[i] + fex_p[i]  # the known ones at its end
+            for i in range(2 * npan):
+                acc = 0.0
+                for l in range(npan):
+                    acc += Phi[i, l] * p[l] + Phi[i, npan + l] * pd[l] + G0[i, l] * f_n[l] + G1[i, l] * f_k[l]
+                if i < npan:
+                    p_pred[i] = acc
+                else:
+                    pv_pred[i - npan] = acc
+        else:
+            for i in range(npan):
+                acc = fconst_p[i] - alpha * fnl_p[i] + (1 + alpha) * fex_p[i] - alpha * fex_p_prev[i]
+                for l in range(npan):
+                    acc += Rup[i, l] * p[l] + Rvp[i, l] * pd[l] + Rap[i, l] * pdd[l]
+                rhs_p[i] = acc
+            for i in range(npan):
+                acc = 0.0
+                for l in range(npan):
+                    acc += Ap_inv[i, l] * rhs_p[l]
+                p_pred[i] = acc
         # --- candidate interfaces: all contacts, droppers near the collectors, slack or flagged ones
         xmin, xmax = x_all[0], x_all[0]
         for j in range(nc):
@@ -153,24 +168,32 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if not (np.isfinite(s_pred[i]) and np.isfinite(o_all[i])):
                 return ERR_NONFINITE, step, n_rec
         # --- interface flexibility: modal step part, pantograph part, residual part
-        # the pantographs' response to a unit force at each contact, y_j = A_p^-1 b_j (also
-        # what the update below applies)
+        # the pantographs' response to a unit force at each contact at the end of the step,
+        # y_j = scale A_p^-1 b_j (HHT) or the G1 rows (closed form; yvel: its velocity); also what
+        # the update below applies
         for j in range(nc):
             o, n = col_off[j], col_n[j]
-            for i in range(npan):
-                ypan[j, i] = 0.0
-            for b1 in range(n):
-                r = prow_all[j, b1]
-                if r != 0.0:
-                    for i in range(npan):
-                        ypan[j, i] += Apt[o + b1, i] * r
+            if pexact:
+                for i in range(npan):
+                    a_p, a_v = 0.0, 0.0
+                    for b1 in range(n):
+                        a_p += G1[i, o + b1] * prow_all[j, b1]
+                        a_v += G1[npan + i, o + b1] * prow_all[j, b1]
+                    ypan[j, i] = a_p
+                    yvel[j, i] = a_v
+            else:
+                for i in range(npan):
+                    ypan[j, i] = 0.0
+                for b1 in range(n):
+                    r = prow_all[j, b1]
+                    if r != 0.0:
+                        for i in range(npan):
+                            ypan[j, i] += scale * Apt[o + b1, i] * r
         for i in range(nc):
             for jj in range(i, nc):
                 acc = gm[i, jj]
-                pa = 0.0
                 for a1 in range(col_n[i]):
-                    pa += prow_all[i, a1] * ypan[jj, col_off[i] + a1]
-                acc += scale * pa
+                    acc += prow_all[i, a1] * ypan[jj, col_off[i] + a1]
                 for ei in range(n_ent[i]):
                     for ej in range(n_ent[jj]):
                         acc += ent_w[i, ei] * ent_w[jj, ej] * residual_entry(
@@ -304,13 +327,27 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             acc = 0.0
             for j in range(nc):
                 acc += lam[j] * ypan[j, i]
-            p1 = p_pred[i] - scale * acc
-            newmark(p1, p, pd, pdd, i, c0, c1, c2, c3, c4, c5)
+            p1 = p_pred[i] - acc
+            if pexact:
+                acc = 0.0
+                for j in range(nc):
+                    acc += lam[j] * yvel[j, i]
+                p[i] = p1
+                pd[i] = pv_pred[i] - acc
+            else:
+                newmark(p1, p, pd, pdd, i, c0, c1, c2, c3, c4, c5)
             fnl_p[i] = -rhs_p[i]
             fex_p_prev[i] = fex_p[i]
             if not np.isfinite(p1):
                 bad = True
             pmax = max(pmax, abs(p1))
+        if pexact and ((record_every > 0 and step % record_every == 0) or it_step == n_steps - 1):
+            # accelerations from the equations of motion (recorded; read through the state views)
+            for i in range(npan):
+                acc = 0.0
+                for l in range(npan):
+                    acc += Minv[i, l] * (f_k[l] + fnl_p[l]) - MinvC[i, l] * pd[l] - MinvK[i, l] * p[l]
+                pdd[i] = acc
         smax = 0.0
         for i in range(n_i):
             smax = max(smax, abs(s_cur[i]))

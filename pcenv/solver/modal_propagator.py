@@ -94,3 +94,30 @@ def coefficients(scheme: str, w2: np.ndarray, c: np.ndarray, dt_s: float, alpha:
     if scheme == "exact":
         return exact_coefficients(w2, c, dt_s)
     raise ValueError(f"modal scheme {scheme!r}: use one of {SCHEMES}")
+
+
+def exact_state_step(M: np.ndarray, C: np.ndarray, K: np.ndarray, dt_s: float):
+    """Closed-form step of a small coupled system ``M x'' + C x' + K x = F(t)`` (the pantographs,
+    whose damping is not proportional) for a force linear over the step: with ``y = [x, v]``,
+    ``y1 = Phi y0 + G0 F_n + G1 F_{n+1}``. From the exponential of the augmented matrix
+    ``[[A, B, 0], [0, 0, I], [0, 0, 0]]`` (A the state matrix, B = [0, M^-1]), i.e. the same
+    first-order hold as :func:`exact_coefficients`. Returns (Phi, G0, G1, M^-1 K, M^-1 C, M^-1);
+    raises numpy.linalg.LinAlgError if M is singular."""
+    import scipy.linalg as sla
+
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    if not np.all(np.isfinite(Minv)):
+        raise np.linalg.LinAlgError("the mass matrix is singular")
+    h = float(dt_s)
+    Z = np.zeros((4 * n, 4 * n))
+    Z[:n, n:2 * n] = np.eye(n)
+    Z[n:2 * n, :n] = -Minv @ K
+    Z[n:2 * n, n:2 * n] = -Minv @ C
+    Z[n:2 * n, 2 * n:3 * n] = Minv
+    Z[2 * n:3 * n, 3 * n:] = np.eye(n)
+    E = sla.expm(Z * h)
+    Phi = E[:2 * n, :2 * n]
+    Ef, Es = E[:2 * n, 2 * n:3 * n], E[:2 * n, 3 * n:] / h  # response to F_n and to the slope
+    return (np.ascontiguousarray(Phi), np.ascontiguousarray(Ef - Es), np.ascontiguousarray(Es),
+            Minv @ K, Minv @ C, Minv)

@@ -2,8 +2,8 @@
 
 Margins are those of the brief; nothing is tuned to meet them. A finding that does not hold keeps its test
 with the full margin, marked ``xfail(strict=True)`` with the numbers measured and the reason, so a change
-that makes it hold shows up as XPASS. Measured on the quick settings (mesh 1 m, dt 1 ms) with the reference
-solver and again with the modal solver (same numbers to 4 digits); the cases use the scenarios' solver.kind.
+that makes it hold shows up as XPASS. Measured on the quick settings (mesh 1 m, dt 1 ms) with the modal solver
+(its default closed-form stepping); the cases use the scenarios' solver.kind.
 Set ``PCENV_REPRODUCE_OUT=DIR`` to keep the runs in DIR and resume from them on the next session.
 """
 
@@ -33,13 +33,13 @@ def found(run):
     return {f.number: f for f in run.findings}
 
 
-@pytest.mark.xfail(strict=True, reason="measured std 59.3 N hybrid vs 60.4 N rigid (ratio 0.98 < 1.1); " + CONTACT)
+@pytest.mark.xfail(strict=True, reason="measured std 59.6 N hybrid vs 60.7 N rigid (ratio 0.98 < 1.1); " + CONTACT)
 def test_1_hybrid_contact_force_fluctuates_more(found):
     v = found[1].values
     assert v["std_hybrid_N"] >= F.STD_RATIO_MIN * v["std_rigid_N"], found[1].ours
 
 
-@pytest.mark.xfail(strict=True, reason="measured peak a_y 6.1 g hybrid vs 6.6 g rigid (ratio 0.93 < 3); " + CONTACT)
+@pytest.mark.xfail(strict=True, reason="measured peak a_y 6.8 g hybrid vs 6.7 g rigid (ratio 1.02 < 3); " + CONTACT)
 def test_2_hybrid_vertical_acceleration_much_larger(found):
     v = found[2].values
     assert v["peak_hybrid_g"] >= F.ACCEL_RATIO_MIN * v["peak_rigid_g"], found[2].ours
@@ -51,16 +51,15 @@ def test_3a_hybrid_spectrum_peak_lies_in_100_130_hz(found):
     assert lo <= v["peak_hz"] <= hi, found[3].ours
 
 
-@pytest.mark.xfail(strict=True, reason="measured peak 107.1 Hz -> 99.2 Hz with the strip's E, G x 0.8: ratio 0.926 "
-                   "against the 2nd mode's 0.895 (3.5 % off, margin 3 %); the peak follows the strip only partly; "
-                   "broad peak, and dt = 1 ms shifts ~110 Hz by ~4 %")
 def test_3b_peak_moves_with_the_strips_second_mode(found):
+    """(A strict xfail until the pantographs were stepped in closed form: by HHT-alpha at 1 ms the
+    peak sat at 107.1 Hz and moved by 0.926 against the mode's 0.895.)"""
     v = found[3].values
     assert abs(v["ratio"] / v["expected_ratio"] - 1.0) <= F.SHIFT_TOL, found[3].ours
     assert found[3].holds
 
 
-@pytest.mark.xfail(strict=True, reason="measured: both models first lose total contact at 350 km/h (0.23 % hybrid, "
+@pytest.mark.xfail(strict=True, reason="measured: both models first lose total contact at 350 km/h (0.26 % hybrid, "
                    "0.26 % rigid), nearly equal loss at every speed; " + CONTACT)
 def test_4_contact_loss_starts_at_lower_speed_for_hybrid(found):
     v = found[4].values
@@ -68,8 +67,8 @@ def test_4_contact_loss_starts_at_lower_speed_for_hybrid(found):
     assert v["onset_rigid_kmh"] is None or v["onset_hybrid_kmh"] < v["onset_rigid_kmh"], found[4].ours
 
 
-@pytest.mark.xfail(strict=True, reason="measured hybrid peak a_y 5.5 g within 10 m of 371 m vs 6.1 g elsewhere "
-                   "(ratio 0.91 < 2; rigid 0.54): the dropper-length error is a 16 m wide, 20 mm bump (linear "
+@pytest.mark.xfail(strict=True, reason="measured hybrid peak a_y 4.3 g within 10 m of 371 m vs 6.8 g elsewhere "
+                   "(ratio 0.63 < 2; rigid 0.53): the dropper-length error is a 16 m wide, 20 mm bump (linear "
                    "ramps to the neighbouring droppers), a low-frequency excitation")
 def test_5_irregularity_shows_in_hybrid_not_rigid(found):
     h, r = found[5].values["hybrid"], found[5].values["rigid"]
@@ -77,8 +76,8 @@ def test_5_irregularity_shows_in_hybrid_not_rigid(found):
     assert r["ratio"] <= F.IRREG_RIGID_FRACTION * h["ratio"], found[5].ours
 
 
-@pytest.mark.xfail(strict=True, reason="measured hybrid rear std 63.0 N vs front 59.2 N (ratio 1.06 < 1.1); rigid "
-                   "63.6 vs 60.3 N (1.05): the rear pantograph fluctuates slightly more, alike in both models")
+@pytest.mark.xfail(strict=True, reason="measured hybrid rear std 62.9 N vs front 59.5 N (ratio 1.06 < 1.1); rigid "
+                   "63.5 vs 60.6 N (1.05): the rear pantograph fluctuates slightly more, alike in both models")
 def test_6_rear_pantograph_varies_more_hybrid(found):
     v = found[6].values
     assert v["std_rear_N"] >= F.REAR_RATIO_MIN * v["std_front_N"], found[6].ours

@@ -105,3 +105,36 @@ def test_unknown_scheme_and_non_positive_stiffness_are_refused():
         coefficients("rk4", np.ones(1), np.zeros(1), 1e-3, -0.05)
     with pytest.raises(ValueError, match="positive"):
         exact_coefficients(np.array([0.0]), np.zeros(1), 1e-3)
+
+
+def test_coupled_system_step_follows_an_accurate_ode_solution():
+    """The pantographs' closed-form step (non-proportional damping, 3 DOFs) against DOP853 at
+    tight tolerance, from rest under a force linear in time; and a diagonal system equals the
+    per-mode coefficients."""
+    from scipy.integrate import solve_ivp
+
+    from pcenv.solver.modal_propagator import exact_state_step
+
+    M = np.array([[2.0, 0.1, 0.0], [0.1, 1.0, 0.0], [0.0, 0.0, 0.5]])
+    K = np.array([[3e4, -1e4, 0.0], [-1e4, 2e4, -5e3], [0.0, -5e3, 8e4]])
+    C = np.array([[30.0, -5.0, 0.0], [-5.0, 2.0, 0.0], [0.0, 0.0, 9.0]])  # not proportional
+    h, n_steps = 1e-3, 60
+    F0, F1 = np.array([1.0, -2.0, 0.5]), np.array([40.0, 10.0, -30.0])  # F(t) = F0 + F1 t
+    Phi, G0, G1, MK, MC, Minv = exact_state_step(M, C, K, h)
+    y = np.zeros(6)
+    for n in range(n_steps):
+        y = Phi @ y + G0 @ (F0 + F1 * n * h) + G1 @ (F0 + F1 * (n + 1) * h)
+
+    def rhs(t, z):
+        x, v = z[:3], z[3:]
+        return np.concatenate([v, np.linalg.solve(M, F0 + F1 * t - C @ v - K @ x)])
+
+    ref = solve_ivp(rhs, (0.0, n_steps * h), np.zeros(6), method="DOP853", rtol=1e-12, atol=1e-15).y[:, -1]
+    assert np.allclose(y, ref, rtol=1e-8, atol=1e-12 * np.abs(ref).max())
+    assert np.allclose(MK, Minv @ K) and np.allclose(MC, Minv @ C)
+    w2, c = _modes(np.array([3.0, 111.0]))
+    P, H0, H1, *_ = exact_state_step(np.eye(2), np.diag(c), np.diag(w2), h)
+    E = exact_coefficients(w2, c, h)
+    assert np.allclose(np.diag(P[:2, :2]), E[0]) and np.allclose(np.diag(H1[2:]), E[7])
+    with pytest.raises(np.linalg.LinAlgError):
+        exact_state_step(np.zeros((2, 2)), np.eye(2), np.eye(2), h)
