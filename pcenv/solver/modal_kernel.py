@@ -397,10 +397,11 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                     n_int += 1
                 next_d[d] = step + n_int * check_every
         # --- the surface normal at each contact in the new state: the force's direction as recorded
-        # (the same as at the start of the step where neither the wire's lateral motion nor the
-        # strip's shape can change it)
+        # and as read after the call (the same as at the start of the step where neither the wire's
+        # lateral motion nor the strip's shape can change it); nothing else in the step reads it
+        recording = record_every > 0 and step % record_every == 0
         for j in range(nc):
-            if not has_w and tab_nz[j] == 1:
+            if (not has_w and tab_nz[j] == 1) or not (recording or it_step == n_steps - 1):
                 continue
             ne, off, e, xi, code = geometry(j, x_all[j], q, p, True, cat, mod, col, ent_node[j], ent_type[j],
                                              ent_w[j], prow_all[j], rows, normal, lat_c[j])
@@ -408,7 +409,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             for c in range(3):
                 nrm_last[j, c] = normal[c]
         # --- records
-        if record_every > 0 and step % record_every == 0:
+        if recording:
             r = rec0 + n_rec
             r_t[r] = t1
             for j in range(nc):
