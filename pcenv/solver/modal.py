@@ -1,26 +1,30 @@
-"""The modal (fast) solver: the catenary's modes below a cut-off, stepped by the same HHT-alpha rule.
+"""The modal (fast) solver: the catenary's modes below a cut-off, stepped in closed form or by HHT-alpha.
 
 Formulation. The catenary's free DOFs are ``u = Phi q + R f``: mass-normalised modes below
 ``cutoff_hz`` (Rayleigh damping is diagonal in them) plus the quasi-static response of the
 omitted modes to this step's interface forces ``f`` (the residual flexibility R, kept where
-the interfaces are). Each modal equation is integrated by HHT-alpha with the reference's
-constants, so a mode evolves exactly as it does in the reference integrator; the
-pantographs keep their physical DOFs. In every step the contact forces and the slack-dropper
-corrections are solved exactly by the same active-set iteration as in
-:mod:`pcenv.solver.reference`, with the interface flexibility ``b_i^T (scale Phi A^-1 Phi^T
-+ R) b_j`` built from the kept rows of the mode shapes.
+the interfaces are). Each mode, and the pantographs in their physical DOFs, are advanced by
+``scheme`` (:mod:`pcenv.solver.modal_propagator`): ``exact``, the closed-form step for a force
+linear over the step, or ``hht``, the reference's HHT-alpha constants (a mode then evolves
+exactly as in the reference integrator). In every step the contact forces and the
+slack-dropper corrections are solved exactly by the same active-set iteration as in
+:mod:`pcenv.solver.reference`, with the interface flexibility ``b_i^T (Phi diag(g) Phi^T + R)
+b_j`` (g: each mode's response to the end-of-step force) built from the kept rows of the mode
+shapes.
 
 Droppers are watched where they can slacken: those within ``dropper_window_m`` behind and a
-quarter of that ahead of the collectors, plus any slack one; every twenty steps all others
-are checked and those close to slackening (tension below twice what their current rate of
-change removes in twenty steps) are watched too. ``missed_slack`` counts droppers found
-already slack by that check (a sign that the window is too small).
+quarter of that ahead of the collectors, plus any slack one; every twenty steps the others
+are checked and those close to slackening (tension below twice what their rate of change and
+its change since the last check remove in twenty steps) are watched too; those far from it
+skip up to three checks. ``missed_slack`` counts droppers found already slack by that check
+(a sign that the window is too small).
 
 What differs from the reference: modes above the cut-off respond quasi-statically, the
 residual is kept only within ``residual_reach_m`` between contact points (all of it for
-droppers), the strip surface is read from a 1 mm table (linear interpolation) and positional
-irregularities from a 5 mm table. ``tests/solver/test_modal.py`` and ``docs/benchmarks.md``
-compare both solvers.
+droppers), the strip surface is read from a 1 mm table (linear interpolation), positional
+irregularities from a 5 mm table, and the records hold the uplift of supports farther than a
+span from every collector every 5 ms, interpolated between. ``tests/solver/test_modal.py`` and
+``docs/benchmarks.md`` compare both solvers.
 """
 
 from __future__ import annotations
@@ -66,7 +70,7 @@ def modal_model_for(system: CoupledSystem, cutoff_hz: float, residual: bool = Tr
 
 
 class ModalStepper:
-    """Modal HHT-alpha stepping of a coupled system, with the interface of
+    """Modal stepping of a coupled system (``scheme`` 'exact' or 'hht'), with the interface of
     :class:`pcenv.solver.reference.ReferenceStepper` (``reset``, ``step``, ``t_s``, ``u``, ``v``,
     ``a``, ``lam_c``). ``u``, ``v``, ``a`` are views: the pantographs' DOFs and the contact
     wire's DOFs can be read (from the modes); other catenary DOFs read as NaN."""
