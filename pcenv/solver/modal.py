@@ -30,6 +30,7 @@ span from every collector every 5 ms, interpolated between. ``tests/solver/test_
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 
@@ -123,7 +124,9 @@ class ModalStepper:
                 exact_p = exact_state_step(Mp, Cp, Kp, h)
                 self.pantograph_scheme = "exact"
             except np.linalg.LinAlgError:
-                pass
+                warnings.warn("the pantographs' mass matrix is singular: they are stepped by HHT-alpha "
+                              f"(at dt_s={h:g} s its period error grows with frequency; see docs/solver.md)",
+                              RuntimeWarning, stacklevel=3)
         self._pan = (self.pantograph_scheme == "exact", Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
                      c2 * Mp + (alpha - (1 + alpha) * c4) * Cp, c3 * Mp - (1 + alpha) * c5 * Cp,
                      np.ascontiguousarray(Ap_inv.T), np.zeros(sy.n_dof - n_cat)) + tuple(exact_p)

@@ -4,6 +4,7 @@ skips must not change what it computes."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from pcenv.config.bundled import load_scenario
 from pcenv.simulate import build_system
@@ -67,3 +68,19 @@ def test_far_supports_are_interpolated_and_near_ones_exact(monkeypatch):
     assert near.any() and (~near).any()
     assert np.array_equal(h.support_uplift_m[near], full.support_uplift_m[near])
     assert h.support_uplift_m.max() == full.support_uplift_m.max()
+
+
+def test_a_singular_pantograph_mass_falls_back_to_hht_with_a_warning(monkeypatch):
+    from pcenv.solver import modal_propagator
+
+    def singular(*_):
+        raise np.linalg.LinAlgError("the mass matrix is singular")
+
+    monkeypatch.setattr(modal_mod, "exact_state_step", singular)
+    s = load_scenario("en50318", ["catenary.mesh.element_length_m=0.5", "end_m=150", "section_m=[60, 140]"])
+    with pytest.warns(RuntimeWarning, match="HHT-alpha"):
+        st = ModalStepper(build_system(s), s.solver.dt_s)
+    assert st.pantograph_scheme == "hht" and st.scheme == "exact"
+    st.run(50)
+    assert np.isfinite(st.lam_c).all()
+    assert modal_propagator.exact_state_step is not singular
