@@ -205,15 +205,17 @@ def test_a_non_finite_state_stops_with_step_and_time():
         st.run(5)
 
 
-def test_pure_python_path_gives_the_compiled_result(tmp_path):
-    """NUMBA_DISABLE_JIT=1 runs the same kernel as Python: the results agree to round-off."""
+@pytest.mark.parametrize("scenario, scheme", [("en50318", "exact"), ("en50318", "hht"), ("seed-350-hybrid", "exact")])
+def test_pure_python_path_gives_the_compiled_result(tmp_path, scenario, scheme):
+    """NUMBA_DISABLE_JIT=1 runs the same kernel as Python: the results agree to round-off (both step
+    rules; the seed line adds the 3D wire, two collectors on hybrid strips, friction, blocks at rest)."""
     code = (
-        "import json, sys; from tests.conftest import QUICK; from pcenv.config.bundled import load_scenario;"
+        "import json, sys; from pcenv.config.bundled import load_scenario;"
         "from pcenv.simulate import build_system; from pcenv.solver.modal import integrate_modal;"
-        "s = load_scenario('en50318', QUICK + ['catenary.n_spans=2', 'catenary.mesh.element_length_m=1.0',"
-        "'start_m=10', 'end_m=100', 'section_m=[20, 90]']);"
-        "h, st = integrate_modal(build_system(s), 0.05, s.solver.dt_s, cutoff_hz=80.0);"
-        "print(json.dumps(h.contact_force_N[:, 0].tolist()))"
+        f"s = load_scenario('{scenario}', ['catenary.n_spans=2', 'catenary.mesh.element_length_m=1.0',"
+        "'start_m=10', 'end_m=90', 'section_m=[20, 80]', 'solver.dt_s=0.001']);"
+        f"h, st = integrate_modal(build_system(s), 0.05, s.solver.dt_s, cutoff_hz=80.0, scheme='{scheme}');"
+        "print(json.dumps(h.contact_force_N.sum(1).tolist()))"
     )
     env = dict(os.environ, PCENV_CACHE_DIR=str(tmp_path))
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
