@@ -130,6 +130,7 @@ class ModalStepper:
         self._pan = (self.pantograph_scheme == "exact", Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
                      c2 * Mp + (alpha - (1 + alpha) * c4) * Cp, c3 * Mp - (1 + alpha) * c5 * Cp,
                      np.ascontiguousarray(Ap_inv.T), np.zeros(sy.n_dof - n_cat)) + tuple(exact_p)
+        self._pan += (self._pan_blocks(),)
         # line geometry
         geo = cat.geo
         nodal = np.ascontiguousarray(cat._element_tables[3], dtype=float)
@@ -199,6 +200,16 @@ class ModalStepper:
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)
         self._sup_x = np.ascontiguousarray(geo.x_m[self._sup_nodes], dtype=float)
         self._dof_map = {int(d): (i, a) for a in range(5) for i, d in enumerate(md.node_dof[:, a]) if d >= 0}
+
+    def _pan_blocks(self) -> np.ndarray:
+        """(n_pan_dof, 2): the first and one-past-last pantograph DOF of each DOF's pantograph (the
+        pantographs' matrices are block-diagonal: the kernel multiplies only within a block)."""
+        sy = self.system
+        out = np.zeros((sy.n_dof - self.n_cat, 2), dtype=np.int64)
+        for off, pg in zip(sy.pantograph_offsets, sy.pantographs):
+            lo = off - self.n_cat
+            out[lo:lo + pg.n_dof] = (lo, lo + pg.n_dof)
+        return out
 
     def _blocks(self) -> tuple[np.ndarray, np.ndarray]:
         """Ranges of modes that are forced together ((n_b, 2) first, one past last) and the block

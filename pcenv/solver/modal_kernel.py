@@ -17,8 +17,8 @@ import numpy as np
 from numba import njit
 
 from pcenv.solver.modal_contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal_ops import (FM, axpy, dot, dot2, dot3, newmark, predict, project, row_axpy, row_dot,
-                                    solve_in_place, update, update_direct)
+from pcenv.solver.modal_ops import (FM, axpy, dot, dot2, dot3, dot4, newmark, predict, predict4, project, row_axpy,
+                                    row_dot, solve_in_place, update, update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
 ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_NONFINITE, ERR_SINGULAR = 1, 2, 3, 6, 7
@@ -36,7 +36,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
     gain = coef[3]  # modal response to the end-of-step force (the interface flexibility's modal part)
     # pantographs: HHT-alpha (Apt: A_p^-1 transposed, its rows what a contact force excites) or, with
     # pexact, the closed-form step of x = [p, v]: x1 = Phi x + G0 F_n + G1 F_{n+1} (first-order hold)
-    pexact, Ap_inv, Rup, Rvp, Rap, Apt, fconst_p, Phi, G0, G1, MinvK, MinvC, Minv = pan
+    pexact, Ap_inv, Rup, Rvp, Rap, Apt, fconst_p, Phi, G0, G1, MinvK, MinvC, Minv, pblk = pan
     (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, sensor) = col
     (q, qd, qdd, p, pd, pdd, fnl_m, fnl_p, fex_m_prev, fex_p_prev, lam_c, lam_d, act_d, flag_d, counters,
      nrm_last, rate_d, next_d, live) = st
@@ -96,11 +96,19 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if not live[b]:
                 continue
             k0, k1 = blk[b, 0], blk[b, 1]
-            j1 = 1 if nc == 2 else 0
-            predict(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1], coef[4, k0:k1],
-                     coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], q_pred[k0:k1],
-                     v_pred[k0:k1], phic[0, k0:k1], phic[j1, k0:k1], sm, gm)
-            if nc > 2:
+            if nc <= 2:
+                predict(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1],
+                        coef[4, k0:k1], coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1],
+                        fnl_m[k0:k1], q_pred[k0:k1], v_pred[k0:k1], phic[0, k0:k1], phic[nc - 1, k0:k1], sm, gm)
+            elif nc <= 4:
+                predict4(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1],
+                         coef[4, k0:k1], coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1],
+                         fnl_m[k0:k1], q_pred[k0:k1], v_pred[k0:k1], phic[0, k0:k1], phic[1, k0:k1],
+                         phic[2, k0:k1], phic[nc - 1, k0:k1], sm, gm)
+            else:  # more collectors: the predictor alone (it adds nothing for nc > 2), then the sums
+                predict(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1],
+                        coef[4, k0:k1], coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1],
+                        fnl_m[k0:k1], q_pred[k0:k1], v_pred[k0:k1], phic[0, k0:k1], phic[0, k0:k1], sm, gm)
                 for i in range(nc):
                     sm[i] += dot(phic[i, k0:k1], q_pred[k0:k1])
                     for jj in range(i, nc):
@@ -118,33 +126,31 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             for i in range(npan):
                 f_n[i] = fconst_p[i] + fex_p_prev[i] + fnl_p[i]  # every force at the start of the step
                 f_k[i] = fconst_p[i] + fex_p[i]  # the known ones at its end
-            for i in range(2 * npan):
-                acc = 0.0
-                for l in range(npan):
-                    acc += Phi[i, l] * p[l] + Phi[i, npan + l] * pd[l] + G0[i, l] * f_n[l] + G1[i, l] * f_k[l]
+            for i in range(2 * npan):  # the pantographs do not touch: only i's own block (lo, hi)
+                lo, hi = pblk[i % npan, 0], pblk[i % npan, 1]
+                acc = dot4(Phi[i, lo:hi], p[lo:hi], Phi[i, npan + lo:npan + hi], pd[lo:hi], G0[i, lo:hi], f_n[lo:hi],
+                           G1[i, lo:hi], f_k[lo:hi])
                 if i < npan:
                     p_pred[i] = acc
                 else:
                     pv_pred[i - npan] = acc
         else:
             for i in range(npan):
-                acc = fconst_p[i] - alpha * fnl_p[i] + (1 + alpha) * fex_p[i] - alpha * fex_p_prev[i]
-                for l in range(npan):
-                    acc += Rup[i, l] * p[l] + Rvp[i, l] * pd[l] + Rap[i, l] * pdd[l]
-                rhs_p[i] = acc
+                lo, hi = pblk[i, 0], pblk[i, 1]
+                rhs_p[i] = (fconst_p[i] - alpha * fnl_p[i] + (1 + alpha) * fex_p[i] - alpha * fex_p_prev[i]
+                            + dot(Rup[i, lo:hi], p[lo:hi]) + dot(Rvp[i, lo:hi], pd[lo:hi])
+                            + dot(Rap[i, lo:hi], pdd[lo:hi]))
             for i in range(npan):
-                acc = 0.0
-                for l in range(npan):
-                    acc += Ap_inv[i, l] * rhs_p[l]
-                p_pred[i] = acc
+                lo, hi = pblk[i, 0], pblk[i, 1]
+                p_pred[i] = dot(Ap_inv[i, lo:hi], rhs_p[lo:hi])
         # --- candidate interfaces: all contacts, droppers near the collectors, slack or flagged ones
-        xmin, xmax = x_all[0], x_all[0]
-        for j in range(nc):
-            xmin = min(xmin, x_all[j])
-            xmax = max(xmax, x_all[j])
         n_i = nc
         for d in range(nd):
-            if act_d[d] or flag_d[d] or (drop_x[d] >= xmin - drop_window and drop_x[d] <= xmax + 0.25 * drop_window):
+            near = act_d[d] or flag_d[d]
+            for j in range(nc):
+                if drop_x[d] >= x_all[j] - drop_window and drop_x[d] <= x_all[j] + 0.25 * drop_window:
+                    near = True
+            if near:
                 cand[n_i] = d
                 n_i += 1
         for j in range(nc):
@@ -175,6 +181,9 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             o, n = col_off[j], col_n[j]
             if pexact:
                 for i in range(npan):
+                    ypan[j, i] = 0.0
+                    yvel[j, i] = 0.0
+                for i in range(pblk[o, 0], pblk[o, 1]):  # the collector's own pantograph
                     a_p, a_v = 0.0, 0.0
                     for b1 in range(n):
                         a_p += G1[i, o + b1] * prow_all[j, b1]
@@ -279,7 +288,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         for ii in range(nc, n_i):
             if lam[ii] != 0.0:
                 drop_forces = True
-        direct = nc <= 2 and not drop_forces  # contact forces only: fused into the update below
+        direct = nc <= 4 and not drop_forces  # contact forces only: fused into the update below
         if not direct:
             for k in range(nm):
                 rhs_m[k] = 0.0
@@ -312,10 +321,15 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if not live[b]:
                 continue
             k0, k1 = blk[b, 0], blk[b, 1]
-            if direct:
+            if direct and nc <= 2:
                 tot += update_direct(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                      phic[0, k0:k1], phic[nc - 1, k0:k1], lam[0], lam[1] if nc == 2 else 0.0,
-                                      q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
+                                     phic[0, k0:k1], phic[nc - 1, k0:k1], lam[0], lam[1] if nc == 2 else 0.0,
+                                     q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
+            elif direct:
+                tot += update_direct4(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
+                                      phic[0, k0:k1], phic[1, k0:k1], phic[2, k0:k1], phic[nc - 1, k0:k1], lam[0],
+                                      lam[1], lam[2], lam[3] if nc == 4 else 0.0, q[k0:k1], qd[k0:k1],
+                                      qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
             else:
                 tot += update(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1], rhs_m[k0:k1],
                                q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)

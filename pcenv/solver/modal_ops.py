@@ -34,6 +34,15 @@ def dot2(a, b, c):
 
 
 @njit(cache=True, fastmath=FM)
+def dot4(a1, b1, a2, b2, a3, b3, a4, b4):
+    """a1 . b1 + a2 . b2 + a3 . b3 + a4 . b4 in one pass (views of equal length)."""
+    acc = 0.0
+    for k in range(a1.size):
+        acc += a1[k] * b1[k] + a2[k] * b2[k] + a3[k] * b3[k] + a4[k] * b4[k]
+    return acc
+
+
+@njit(cache=True, fastmath=FM)
 def axpy(alpha, x, y):
     """y += alpha x over two 1-D views of equal length."""
     for k in range(x.size):
@@ -166,6 +175,16 @@ def combine4(out, r0, r1, r2, r3, w0, w1, w2, w3):
         out[k] = w0 * r0[k] + w1 * r1[k] + w2 * r2[k] + w3 * r3[k]
 
 
+@njit(cache=True, fastmath=FM, inline="always")
+def _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred):
+    """Mode k's displacement at the end of the step without this step's interface forces (and,
+    for the closed form, its velocity into v_pred)."""
+    if scheme == 0:
+        return C0[k] * q[k] + C1[k] * qd[k] + C4[k] * qdd[k] + C2[k] * fnl[k]
+    v_pred[k] = C4[k] * q[k] + C5[k] * qd[k] + C6[k] * fnl[k]
+    return C0[k] * q[k] + C1[k] * qd[k] + C2[k] * fnl[k]
+
+
 @njit(cache=True, fastmath=FM)
 def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, sm, gm):
     """Predictor of a range of modes (1-D views of the coefficient rows and the state), fused
@@ -173,12 +192,8 @@ def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_p
     sum phic_i phic_j gain to gm[i, j] for one or two collectors (ph1 = ph0 when one; nothing
     is added for more, where the caller sums)."""
     s0, s1, g00, g01, g11 = 0.0, 0.0, 0.0, 0.0, 0.0
-    for k in range(q.size):  # (the test on the scheme is loop-invariant: the compiler hoists it)
-        if scheme == 0:
-            qp = C0[k] * q[k] + C1[k] * qd[k] + C4[k] * qdd[k] + C2[k] * fnl[k]
-        else:
-            qp = C0[k] * q[k] + C1[k] * qd[k] + C2[k] * fnl[k]
-            v_pred[k] = C4[k] * q[k] + C5[k] * qd[k] + C6[k] * fnl[k]
+    for k in range(q.size):
+        qp = _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred)
         q_pred[k] = qp
         a, b, g = ph0[k], ph1[k], C3[k]
         s0 += a * qp
@@ -197,44 +212,79 @@ def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_p
 
 
 @njit(cache=True, fastmath=FM)
+def predict4(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, ph2, ph3, sm, gm):
+    """:func:`predict` for three or four collectors (two pantographs of two strips; ph3 = ph2
+    when three)."""
+    s0, s1, s2, s3 = 0.0, 0.0, 0.0, 0.0
+    g00, g01, g02, g03, g11, g12, g13, g22, g23, g33 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    for k in range(q.size):
+        qp = _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred)
+        q_pred[k] = qp
+        a, b, c, d = ph0[k], ph1[k], ph2[k], ph3[k]
+        g = C3[k]
+        s0 += a * qp
+        s1 += b * qp
+        s2 += c * qp
+        s3 += d * qp
+        ag, bg, cg = a * g, b * g, c * g
+        g00 += a * ag
+        g01 += b * ag
+        g02 += c * ag
+        g03 += d * ag
+        g11 += b * bg
+        g12 += c * bg
+        g13 += d * bg
+        g22 += c * cg
+        g23 += d * cg
+        g33 += d * d * g
+    sums = (s0, s1, s2, s3)
+    flex = ((g00, g01, g02, g03), (g01, g11, g12, g13), (g02, g12, g22, g23), (g03, g13, g23, g33))
+    for i in range(nc):
+        sm[i] += sums[i]
+        for j in range(nc):
+            gm[i, j] += flex[i][j]
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def _update_one(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
+    """Mode k takes its share r of the interface forces; returns its new displacement."""
+    q1 = q_pred[k] - C3[k] * r
+    if scheme == 0:
+        newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
+    else:
+        q[k] = q1
+        qd[k] = v_pred[k] - C7[k] * r
+    fnl[k] = -r
+    return q1
+
+
+@njit(cache=True, fastmath=FM)
 def update(scheme, C3, C7, q_pred, v_pred, rhs, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
     """End of the step for a range of modes: each takes its share ``rhs`` of the interface
     forces; returns the sum of the new displacements (non-finite if any is)."""
     tot = 0.0
-    if scheme == 0:
-        for k in range(q.size):
-            q1 = q_pred[k] - C3[k] * rhs[k]
-            newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
-            fnl[k] = -rhs[k]
-            tot += q1
-    else:
-        for k in range(q.size):
-            q1 = q_pred[k] - C3[k] * rhs[k]
-            q[k] = q1
-            qd[k] = v_pred[k] - C7[k] * rhs[k]
-            fnl[k] = -rhs[k]
-            tot += q1
+    for k in range(q.size):
+        tot += _update_one(k, scheme, rhs[k], C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5)
     return tot
 
 
 @njit(cache=True, fastmath=FM)
 def update_direct(scheme, C3, C7, q_pred, v_pred, ph0, ph1, l0, l1, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
-    """:func:`_update` for contact forces alone (one or two collectors, no dropper force): each
+    """:func:`update` for contact forces alone (one or two collectors, no dropper force): each
     mode's share ``l0 ph0 + l1 ph1`` is formed on the fly instead of in an array first."""
     tot = 0.0
-    if scheme == 0:
-        for k in range(q.size):
-            r = l0 * ph0[k] + l1 * ph1[k]
-            q1 = q_pred[k] - C3[k] * r
-            newmark(q1, q, qd, qdd, k, c0, c1, c2, c3, c4, c5)
-            fnl[k] = -r
-            tot += q1
-    else:
-        for k in range(q.size):
-            r = l0 * ph0[k] + l1 * ph1[k]
-            q1 = q_pred[k] - C3[k] * r
-            q[k] = q1
-            qd[k] = v_pred[k] - C7[k] * r
-            fnl[k] = -r
-            tot += q1
+    for k in range(q.size):
+        r = l0 * ph0[k] + l1 * ph1[k]
+        tot += _update_one(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5)
+    return tot
+
+
+@njit(cache=True, fastmath=FM)
+def update_direct4(scheme, C3, C7, q_pred, v_pred, ph0, ph1, ph2, ph3, l0, l1, l2, l3, q, qd, qdd, fnl,
+                   c0, c1, c2, c3, c4, c5):
+    """:func:`update_direct` for three or four collectors (l3 = 0 when three)."""
+    tot = 0.0
+    for k in range(q.size):
+        r = l0 * ph0[k] + l1 * ph1[k] + l2 * ph2[k] + l3 * ph3[k]
+        tot += _update_one(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5)
     return tot
