@@ -144,13 +144,16 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 lo, hi = pblk[i, 0], pblk[i, 1]
                 p_pred[i] = dot(Ap_inv[i, lo:hi], rhs_p[lo:hi])
         # --- candidate interfaces: all contacts, droppers near the collectors, slack or flagged ones
+        # (one window from the last collector's to the first's: the droppers between two pantographs
+        # are in the leading one's wake; watching each collector's own window alone moved the rear
+        # pantograph's std by 0.6 % on the seed-double study)
+        xmin, xmax = x_all[0], x_all[0]
+        for j in range(nc):
+            xmin = min(xmin, x_all[j])
+            xmax = max(xmax, x_all[j])
         n_i = nc
         for d in range(nd):
-            near = act_d[d] or flag_d[d]
-            for j in range(nc):
-                if drop_x[d] >= x_all[j] - drop_window and drop_x[d] <= x_all[j] + 0.25 * drop_window:
-                    near = True
-            if near:
+            if act_d[d] or flag_d[d] or (drop_x[d] >= xmin - drop_window and drop_x[d] <= xmax + 0.25 * drop_window):
                 cand[n_i] = d
                 n_i += 1
         for j in range(nc):
