@@ -115,6 +115,7 @@ class ModalStepper:
         Mp, Cp, Kp = (np.asarray(X[sl, sl].toarray()) for X in (sy.M, sy.C, sy.K))
         Ap = c0 * Mp + (1 + alpha) * (c1 * Cp + Kp)
         Ap_inv = np.linalg.inv(Ap)
+        self._f_const_p = np.zeros(sy.n_dof - n_cat)  # the pantographs' constant forces, set by reset()
         # with the exact scheme the pantographs are stepped in closed form too (HHT-alpha at 1 ms
         # puts a 111 Hz strip mode 7 % low); HHT-alpha if the mass matrix cannot be inverted
         exact_p = (np.zeros((0, 0)),) * 6
@@ -129,7 +130,7 @@ class ModalStepper:
                               RuntimeWarning, stacklevel=3)
         self._pan = (self.pantograph_scheme == "exact", Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
                      c2 * Mp + (alpha - (1 + alpha) * c4) * Cp, c3 * Mp - (1 + alpha) * c5 * Cp,
-                     np.ascontiguousarray(Ap_inv.T), np.zeros(sy.n_dof - n_cat)) + tuple(exact_p)
+                     np.ascontiguousarray(Ap_inv.T), self._f_const_p) + tuple(exact_p)
         self._pan += (self._pan_blocks(),)
         # line geometry
         geo = cat.geo
@@ -185,15 +186,16 @@ class ModalStepper:
         nm = md.n_modes
         npan = sy.n_dof - n_cat
         ni = nc + nd
+        self._q_pred, self._v_pred, self._lat_cache = np.zeros(nm), np.zeros(nm), np.full((nc, 5), -1.0)
         self._wk = (np.zeros((nc, nm)), np.zeros((nc, nl)), np.zeros((nc, 10), dtype=np.int64),
                     np.zeros((nc, 10), dtype=np.int64), np.zeros((nc, 10)), np.zeros(nc, dtype=np.int64),
-                    np.zeros(nc), np.zeros((3, nl)), np.zeros(3), np.zeros(nm), np.zeros(npan), np.zeros(nm),
+                    np.zeros(nc), np.zeros((3, nl)), np.zeros(3), self._q_pred, np.zeros(npan), np.zeros(nm),
                     np.zeros(npan), np.zeros(nm), np.zeros(npan), np.zeros(ni, dtype=np.int64),
                     np.zeros(ni, dtype=np.int64), np.zeros(ni), np.zeros(ni), np.zeros((ni, ni)), np.zeros(ni),
                     np.zeros(ni), np.zeros(ni), np.zeros(ni, dtype=np.bool_), np.zeros(ni, dtype=np.bool_),
                     np.zeros((self.max_iter + 1, ni), dtype=np.bool_), np.zeros(ni), np.zeros((ni, ni)),
-                    np.zeros(ni), np.zeros(nc), np.zeros(nm), np.zeros(nc), np.zeros((nc, nc)),
-                    np.full((nc, 5), -1.0), np.zeros((nc, npan)), np.zeros((nc, npan)), np.zeros(npan),
+                    np.zeros(ni), np.zeros(nc), self._v_pred, np.zeros(nc), np.zeros((nc, nc)),
+                    self._lat_cache, np.zeros((nc, npan)), np.zeros((nc, npan)), np.zeros(npan),
                     np.zeros(npan), np.zeros(npan))
         sup = cat.support_uplift_dofs
         node_of_v = {int(d): i for i, d in enumerate(md.node_dof[:, 0]) if d >= 0}
@@ -275,7 +277,7 @@ class ModalStepper:
         md, n_cat = self.model, self.n_cat
         nm, npan, nc = md.n_modes, sy.n_dof - n_cat, len(sy.collectors)
         nd = md.phid.shape[0]
-        self._pan = self._pan[:6] + (sy.f_const[n_cat:].copy(),) + self._pan[7:]
+        self._f_const_p[:] = sy.f_const[n_cat:]
         p0 = u0[n_cat:].copy()
         lam_c = np.array([c.static_force_N for c in sy.collectors])
         lam_d = sy.initial_dropper_force.copy()
@@ -318,10 +320,9 @@ class ModalStepper:
         for j, c in enumerate(sy.collectors):
             o = c.dof_offset - n_cat
             fnl_p[o:o + c.n_dof] -= lam_c[j] * prows[j][:c.n_dof]
-        lat_cache, q_pred, v_pred = self._wk[33], self._wk[9], self._wk[30]
-        lat_cache[:, 0] = -1.0  # no cached lateral rows of the old state
-        q_pred[:] = 0.0  # blocks at rest are skipped by the kernel: no stale predictions there
-        v_pred[:] = 0.0
+        self._lat_cache[:, 0] = -1.0  # no cached lateral rows of the old state
+        self._q_pred[:] = 0.0  # blocks at rest are skipped by the kernel: no stale predictions there
+        self._v_pred[:] = 0.0
         self._st = (q0, np.zeros(nm), np.zeros(nm), p0, np.zeros(npan), np.zeros(npan), f_m.copy(), fnl_p,
                     np.zeros(nm), np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.bool_),
                     np.zeros(3, dtype=np.int64), np.zeros((nc, 3)), np.full(nd, np.nan),

@@ -276,14 +276,14 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 if marginal_only:
                     converged = True
                     break
-                return 1, step, n_rec
+                return ERR_CYCLE, step, n_rec
             for i in range(n_i):
                 seen[n_seen, i] = act_new[i]
             n_seen += 1
             for i in range(n_i):
                 act[i] = act_new[i]
         if not converged:
-            return 2, step, n_rec
+            return ERR_ITER, step, n_rec
         # --- update the state with this step's interface forces
         for j in range(nc):
             lam_c[j] = lam[j]
@@ -369,9 +369,9 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         for i in range(n_i):
             smax = max(smax, abs(s_cur[i]))
         if bad:
-            return 6, step, n_rec
+            return ERR_NONFINITE, step, n_rec
         if pmax > 10.0 or smax > 10.0:
-            return 3, step, n_rec
+            return ERR_DIVERGED, step, n_rec
         counters[0] += iters
         counters[2] = iters
         # --- droppers away from the collectors: check them every few steps, flag the ones near slack
