@@ -289,7 +289,7 @@ class SolverParams:
     lateral_cutoff_hz: float | None = field(default=100.0, metadata=_pos("Hz", le=5000.0))
     residual_flexibility: bool = True
     residual_reach_m: float = field(default=2.0, metadata=_pos("m", le=50.0))
-    dropper_window_m: float = field(default=60.0, metadata=_pos("m"))
+    dropper_window_m: float = field(default=20.0, metadata=_pos("m"))
     # how each mode is stepped: "hht" (the reference's rule) or "exact" (closed form, force linear in the step)
     modal_scheme: Literal["hht", "exact"] = "exact"
     cache: bool = True  # keep modal models on disk ($PCENV_CACHE_DIR or ~/.cache/pcenv)

@@ -12,12 +12,12 @@ slack-dropper corrections are solved exactly by the same active-set iteration as
 b_j`` (g: each mode's response to the end-of-step force) built from the kept rows of the mode
 shapes.
 
-Droppers are watched where they can slacken: those within ``dropper_window_m`` behind and a
-quarter of that ahead of the collectors, plus any slack one; every twenty steps the others
-are checked and those close to slackening (tension below twice what their rate of change and
-its change since the last check remove in twenty steps) are watched too; those far from it
-skip up to three checks. ``missed_slack`` counts droppers found already slack by that check
-(a sign that the window is too small).
+Droppers are watched where they can slacken: those within ``dropper_window_m`` behind and half
+of that ahead of the collectors, plus any slack one. The others are checked in the step, in its
+predicted state, and join its active set when their tension is below twice what its rate and
+curvature remove in a step; those far from slack skip checks (up to ``MAX_SKIP``, ``WAKE_SKIP``
+within ``WAKE_M`` behind the collectors). ``missed_slack`` counts droppers a check found slack
+after skipping (a sign that the skipping is too bold).
 
 What differs from the reference: modes above the cut-off respond quasi-statically, the
 residual is kept only within ``residual_reach_m`` between contact points (all of it for
@@ -44,7 +44,10 @@ from pcenv.solver.reference import RawHistory, check_time_step
 from pcenv.solver.system import CoupledSystem
 
 PROFILE_STEP_M = 5.0e-3
-CHECK_EVERY = 20
+CHECK_EVERY = 1  # steps between checks of a dropper outside the window
+MAX_SKIP = 40  # most checks a dropper far from slack may skip
+WAKE_M, WAKE_SKIP = 80.0, 4  # behind the collectors, droppers skip at most WAKE_SKIP checks
+AHEAD_FRACTION = 0.5  # the window reaches this fraction of dropper_window_m ahead of the collectors
 _ERRORS = {
     kern.ERR_CYCLE: "active set of droppers/contacts cycles; reduce the time step",
     kern.ERR_ITER: "active set of droppers/contacts did not settle",
@@ -78,7 +81,7 @@ class ModalStepper:
 
     def __init__(self, system: CoupledSystem, dt_s: float, alpha: float = -0.05, *, cutoff_hz: float = 250.0,
                  lateral_cutoff_hz: float | None = 100.0, residual: bool = True, residual_reach_m: float = 2.0,
-                 dropper_window_m: float = 60.0, scheme: str = "exact",
+                 dropper_window_m: float = 20.0, scheme: str = "exact",
                  cache: bool = True, max_active_set_iterations: int = 50):
         check_time_step(system, dt_s)
         if not -1.0 / 3.0 <= alpha <= 0.0:
@@ -196,7 +199,8 @@ class ModalStepper:
                     np.zeros((self.max_iter + 1, ni), dtype=np.bool_), np.zeros(ni), np.zeros((ni, ni)),
                     np.zeros(ni), np.zeros(nc), self._v_pred, np.zeros(nc), np.zeros((nc, nc)),
                     self._lat_cache, np.zeros((nc, npan)), np.zeros((nc, npan)), np.zeros(npan),
-                    np.zeros(npan), np.zeros(npan))
+                    np.zeros(npan), np.zeros(npan), np.zeros(nd, dtype=np.int64), np.zeros(nd, dtype=np.bool_),
+                    np.zeros(nd), np.zeros(nd))
         sup = cat.support_uplift_dofs
         node_of_v = {int(d): i for i, d in enumerate(md.node_dof[:, 0]) if d >= 0}
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)
@@ -324,7 +328,7 @@ class ModalStepper:
         self._q_pred[:] = 0.0  # blocks at rest are skipped by the kernel: no stale predictions there
         self._v_pred[:] = 0.0
         self._st = (q0, np.zeros(nm), np.zeros(nm), p0, np.zeros(npan), np.zeros(npan), f_m.copy(), fnl_p,
-                    np.zeros(nm), np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.bool_),
+                    np.zeros(nm), np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.int64),
                     np.zeros(3, dtype=np.int64), np.zeros((nc, 3)), np.full(nd, np.nan),
                     np.zeros(nd, dtype=np.int64), self._live(q0, f_m))
         self.step_index = 0
@@ -401,7 +405,8 @@ class ModalStepper:
         code, step, n_rec = kern.run_steps(
             int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
             self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, self._extra(extra_force),
-            float(self.dropper_window_m), CHECK_EVERY, int(self.max_iter), int(record_every), int(rec0))
+            float(self.dropper_window_m), float(AHEAD_FRACTION * self.dropper_window_m), CHECK_EVERY, MAX_SKIP,
+            float(WAKE_M), int(WAKE_SKIP), int(self.max_iter), int(record_every), int(rec0))
         if code:
             self.step_index = step
             raise SimulationError(_ERRORS[code], step=step, time_s=step * self.dt_s)

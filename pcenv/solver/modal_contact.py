@@ -82,7 +82,8 @@ def geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, pr
     Fills the wire entries (node, DOF type, weight), the pantograph row ``prow`` (local DOFs),
     the surface rows and the normal; returns (n_entries, gap offset, element, xi, ok_code).
     ``lat`` caches the lateral displacement and rotation of element ``lat[0]``'s nodes in the
-    state q (``lat[0] = -1``: none; the caller resets it when q changes)."""
+    state q (``lat[0] = -1``: none; the caller resets it when q changes; ``-2``: the lateral
+    modes are at rest, nothing to read)."""
     xn, node_dof, nodal, span, n_spans, stag, px0, pdx, pvals, radius, has_w, has_u = cat
     type_m0, type_width, type_ptr, phi_rows = mod[0], mod[1], mod[2], mod[3]
     (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h,
@@ -99,7 +100,7 @@ def geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, pr
     N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
     off, nl = col_off[j], col_n[j]
     lateral = stagger(x, span, n_spans, stag)
-    if use_state and has_w:
+    if use_state and has_w and lat[0] != -2.0:
         if lat[0] != e:
             lat[1] = row_dot(e, 2, q, type_m0, type_width, type_ptr, phi_rows)
             lat[2] = row_dot(e, 3, q, type_m0, type_width, type_ptr, phi_rows)

@@ -17,7 +17,7 @@ import numpy as np
 from numba import njit
 
 from pcenv.solver.modal_contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal_ops import (FM, axpy, dot, dot2, dot3, dot4, newmark, predict, predict4, project, row_axpy,
+from pcenv.solver.modal_ops import (FM, axpy, dot, dot2, dot3, dot4, dots4, newmark, predict, predict4, project, row_axpy,
                                     row_dot, solve_in_place, update, update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
@@ -28,7 +28,7 @@ __all__ = ["run_steps", "geometry", "residual_entry", "solve_in_place", "ERR_CYC
 
 @njit(cache=True, fastmath=FM)
 def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f_extra_p, drop_window,
-              check_every, max_iter, record_every, rec0):
+              drop_ahead, check_every, max_skip, wake_m, wake_skip, max_iter, record_every, rec0):
     """Advance n_steps; returns (error code, step at which it occurred, records written)."""
     alpha, scale, c0, c1, c2, c3, c4, c5 = hht
     (type_m0, type_width, type_ptr, phi_rows, coef, scheme, reach, R_node, phid, phid_m0, phid_m1,
@@ -38,11 +38,11 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
     # pexact, the closed-form step of x = [p, v]: x1 = Phi x + G0 F_n + G1 F_{n+1} (first-order hold)
     pexact, Ap_inv, Rup, Rvp, Rap, Apt, fconst_p, Phi, G0, G1, MinvK, MinvC, Minv, pblk = pan
     (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, sensor) = col
-    (q, qd, qdd, p, pd, pdd, fnl_m, fnl_p, fex_m_prev, fex_p_prev, lam_c, lam_d, act_d, flag_d, counters,
+    (q, qd, qdd, p, pd, pdd, fnl_m, fnl_p, fex_m_prev, fex_p_prev, lam_c, lam_d, act_d, last_d, counters,
      nrm_last, rate_d, next_d, live) = st
     (phic, prow_all, ent_node, ent_type, ent_w, n_ent, offs, rows, normal, q_pred, p_pred, rhs_m, rhs_p,
      fex_m, fex_p, cand, alist, s_pred, s_cur, G, kap, sig, o_all, act, act_new, seen, lam, lhs, bvec,
-     x_all, v_pred, sm, gm, lat_c, ypan, yvel, pv_pred, f_n, f_k) = wk
+     x_all, v_pred, sm, gm, lat_c, ypan, yvel, pv_pred, f_n, f_k, look, look_w, look_s, look_sd) = wk
     (r_t, r_x, r_f, r_fxyz, r_disp, r_acc, r_sup, r_slack, r_iter, sup_nodes, sup_x, sup_every) = rec
     nc = col_x0.size
     nd = drop_x.size
@@ -143,19 +143,78 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             for i in range(npan):
                 lo, hi = pblk[i, 0], pblk[i, 1]
                 p_pred[i] = dot(Ap_inv[i, lo:hi], rhs_p[lo:hi])
-        # --- candidate interfaces: all contacts, droppers near the collectors, slack or flagged ones
-        # (one window from the last collector's to the first's: the droppers between two pantographs
-        # are in the leading one's wake; watching each collector's own window alone moved the rear
-        # pantograph's std by 0.6 % on the seed-double study)
+        # --- candidate interfaces: all contacts; droppers slack, or within the window around the
+        # collectors (one window from the last collector's to the first's: the droppers between two
+        # pantographs are in the leading one's wake; watching each collector's own window alone
+        # moved the rear pantograph's std by 0.6 % on the seed-double study), or found near slack
+        # by their check in this step's predicted state
         xmin, xmax = x_all[0], x_all[0]
         for j in range(nc):
             xmin = min(xmin, x_all[j])
             xmax = max(xmax, x_all[j])
-        n_i = nc
+        vel = v_pred if scheme != 0 else qd  # HHT predicts no velocity: the start of the step's
+        n_l = 0
         for d in range(nd):
-            if act_d[d] or flag_d[d] or (drop_x[d] >= xmin - drop_window and drop_x[d] <= xmax + 0.25 * drop_window):
-                cand[n_i] = d
-                n_i += 1
+            watch = act_d[d] or (drop_x[d] >= xmin - drop_window and drop_x[d] <= xmax + drop_ahead)
+            if watch or (check_every > 0 and next_d[d] <= step):
+                look[n_l] = d
+                look_w[n_l] = watch
+                n_l += 1
+        # their elongations and rates in the predicted state, four rows to a pass over the modes
+        # (the rows are the traffic; q_pred and vel are read once for four)
+        for g in range(0, n_l, 4):
+            d0, d1, d2, d3 = look[g], look[min(g + 1, n_l - 1)], look[min(g + 2, n_l - 1)], look[min(g + 3, n_l - 1)]
+            m0 = min(min(phid_m0[d0], phid_m0[d1]), min(phid_m0[d2], phid_m0[d3]))
+            m1 = max(max(phid_m1[d0], phid_m1[d1]), max(phid_m1[d2], phid_m1[d3]))
+            dots4(phid[d0, m0:m1], phid[d1, m0:m1], phid[d2, m0:m1], phid[d3, m0:m1], q_pred[m0:m1], vel[m0:m1],
+                  look_s, look_sd, g)
+        n_i = nc
+        for l in range(n_l):
+            d = look[l]
+            s, sd = look_s[l], look_sd[l]
+            near = True  # a candidate in this step
+            if look_w[l]:
+                next_d[d] = 0  # checked in the first step it is out of the window
+            else:
+                # tension (N) if this step's contact forces are the last ones (what the solve adds:
+                # their modal response over the step and the residual part, HR)
+                sr = s
+                for j in range(nc):
+                    for ei in range(n_ent[j]):
+                        sr -= lam_c[j] * ent_w[j, ei] * HR[d, ent_node[j, ei], ent_type[j, ei]]
+                margin = drop_k[d] * (sr + drop_off[d])
+                # what the tension can lose before the next check: its rate and (from the rate at
+                # the last look) its curvature, twice over
+                T = check_every * dt
+                fresh = np.isnan(rate_d[d])
+                curv = 0.0 if fresh else abs(sd - rate_d[d]) / ((step - last_d[d]) * dt)
+                reserve = 2.0 * drop_k[d] * (abs(sd) * T + 0.5 * curv * T * T)
+                if margin < 0.0 and not fresh and step - last_d[d] > check_every:
+                    counters[1] += 1  # slack when checked after skipping: it may have slackened unwatched
+                n_int = 1
+                if margin >= reserve and not fresh:
+                    # one far from slack skips checks while its margin holds four times what the
+                    # rate and curvature could take over the longer interval; fewer in the wake
+                    # behind the collectors, where waves in flight can take it faster
+                    n_max = wake_skip if drop_x[d] >= xmin - wake_m and drop_x[d] < xmin else max_skip
+                    while n_int < n_max:
+                        Tn = (n_int + 1) * T
+                        if margin < 4.0 * drop_k[d] * (abs(sd) * Tn + 0.5 * curv * Tn * Tn):
+                            break
+                        n_int += 1
+                next_d[d] = step + n_int * check_every
+                near = margin < reserve
+            rate_d[d] = sd
+            last_d[d] = step
+            if not near:
+                continue
+            s_pred[n_i] = s
+            cand[n_i] = d
+            kap[n_i] = -drop_k[d]
+            sig[n_i] = -1.0
+            o_all[n_i] = drop_off[d]
+            act[n_i] = act_d[d]
+            n_i += 1
         for j in range(nc):
             acc = sm[j]
             for i in range(col_n[j]):
@@ -165,14 +224,6 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             sig[j] = 1.0
             o_all[j] = offs[j]
             act[j] = lam_c[j] > 0.0
-        for ii in range(nc, n_i):
-            d = cand[ii]
-            m0, m1 = phid_m0[d], phid_m1[d]
-            s_pred[ii] = dot(phid[d, m0:m1], q_pred[m0:m1])
-            kap[ii] = -drop_k[d]
-            sig[ii] = -1.0
-            o_all[ii] = drop_off[d]
-            act[ii] = act_d[d]
         for i in range(n_i):
             if not (np.isfinite(s_pred[i]) and np.isfinite(o_all[i])):
                 return ERR_NONFINITE, step, n_rec
@@ -317,7 +368,9 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             for i in range(col_n[j]):
                 rhs_p[col_off[j] + i] += lam[j] * prow_all[j, i]
         for j in range(nc):
-            lat_c[j, 0] = -1.0  # the state changes: the cached lateral rows are stale
+            # the state changes: the cached lateral rows are stale, unless the lateral modes are
+            # still at rest (-2: no lateral displacement to read)
+            lat_c[j, 0] = -1.0 if has_w and live[type_blk[2]] else -2.0
         # NaN or inf anywhere makes the sum non-finite: one test instead of one per mode
         tot = 0.0
         for b in range(blk.shape[0]):
@@ -374,45 +427,6 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             return ERR_DIVERGED, step, n_rec
         counters[0] += iters
         counters[2] = iters
-        # --- droppers away from the collectors: check them every few steps, flag the ones near slack
-        if check_every > 0 and step % check_every == 0:
-            for d in range(nd):
-                is_cand = False
-                for ii in range(nc, n_i):
-                    if cand[ii] == d:
-                        is_cand = True
-                        break
-                if is_cand:
-                    flag_d[d] = False
-                    rate_d[d] = np.nan
-                    next_d[d] = 0
-                    continue
-                if next_d[d] > step:
-                    continue
-                m0, m1 = phid_m0[d], phid_m1[d]
-                s, sd = dot2(phid[d, m0:m1], q[m0:m1], qd[m0:m1])
-                for j in range(nc):
-                    for ei in range(n_ent[j]):
-                        s -= lam_c[j] * ent_w[j, ei] * R_dr[d, ent_node[j, ei], ent_type[j, ei]]
-                margin = drop_k[d] * (s + drop_off[d])  # dropper tension (N)
-                # what the tension can lose before the next check: rate and (from the rate at the
-                # last check) curvature, twice over
-                T = check_every * dt
-                curv = 0.0 if np.isnan(rate_d[d]) else abs(sd - rate_d[d]) / T
-                reserve = 2.0 * drop_k[d] * (abs(sd) * T + 0.5 * curv * T * T)
-                rate_d[d] = sd
-                if margin < 0.0:
-                    counters[1] += 1  # a dropper went slack outside the window before it was watched
-                flag_d[d] = margin < reserve
-                # one far from slack may skip up to three checks: while its margin holds four
-                # times what the rate and curvature could take over the longer interval
-                n_int = 1
-                while n_int < 4:
-                    Tn = (n_int + 1) * T
-                    if margin < 4.0 * drop_k[d] * (abs(sd) * Tn + 0.5 * curv * Tn * Tn):
-                        break
-                    n_int += 1
-                next_d[d] = step + n_int * check_every
         # --- the surface normal at each contact in the new state: the force's direction as recorded
         # and as read after the call (the same as at the start of the step where neither the wire's
         # lateral motion nor the strip's shape can change it); nothing else in the step reads it

@@ -43,6 +43,29 @@ def dot4(a1, b1, a2, b2, a3, b3, a4, b4):
 
 
 @njit(cache=True, fastmath=FM)
+def dots4(r0, r1, r2, r3, x, y, out_x, out_y, at):
+    """r_i . x into out_x[at + i] and r_i . y into out_y[at + i] for four rows in one pass (the
+    entries past the end of out_x are left alone: a short group repeats its last row)."""
+    sx0, sx1, sx2, sx3 = 0.0, 0.0, 0.0, 0.0
+    sy0, sy1, sy2, sy3 = 0.0, 0.0, 0.0, 0.0
+    for k in range(x.size):
+        a, b = x[k], y[k]
+        sx0 += r0[k] * a
+        sx1 += r1[k] * a
+        sx2 += r2[k] * a
+        sx3 += r3[k] * a
+        sy0 += r0[k] * b
+        sy1 += r1[k] * b
+        sy2 += r2[k] * b
+        sy3 += r3[k] * b
+    sx = (sx0, sx1, sx2, sx3)
+    sy = (sy0, sy1, sy2, sy3)
+    for i in range(min(4, out_x.size - at)):
+        out_x[at + i] = sx[i]
+        out_y[at + i] = sy[i]
+
+
+@njit(cache=True, fastmath=FM)
 def axpy(alpha, x, y):
     """y += alpha x over two 1-D views of equal length."""
     for k in range(x.size):

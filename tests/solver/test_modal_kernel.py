@@ -84,3 +84,51 @@ def test_a_singular_pantograph_mass_falls_back_to_hht_with_a_warning(monkeypatch
     st.run(50)
     assert np.isfinite(st.lam_c).all()
     assert modal_propagator.exact_state_step is not singular
+
+
+EN_QUICK_300 = ["catenary.mesh.element_length_m=0.5", "speed_kmh=300", "end_m=400", "section_m=[200, 320]"]
+
+
+def _force_and_slack_outside(system, dt_s, window_m, behind_m=20.0, ahead_m=10.0):
+    """Contact forces of a run stepped one step at a time, and how many (step, dropper) pairs were
+    slack outside the default window (where only the in-step check can find them)."""
+    st = ModalStepper(system, dt_s, dropper_window_m=window_m)
+    n = 2500
+    lam = np.zeros((n, len(system.collectors)))
+    x_d = st._mod[14]
+    outside = 0
+    for i in range(n):
+        st.step()
+        lam[i] = st.lam_c
+        d = np.flatnonzero(st._st[12])
+        x = st._col_x0[0] + st.t_s * system.speed_m_s
+        outside += int(np.count_nonzero((x_d[d] < x - behind_m) | (x_d[d] > x + ahead_m)))
+    return lam, outside, st
+
+
+@pytest.mark.parametrize("scenario, overrides", [("en50318", EN_QUICK_300), ("seed-350-hybrid", SEED_QUICK)])
+def test_dropper_window_and_checks_give_what_watching_every_dropper_gives(scenario, overrides):
+    """Droppers outside the window are checked in the step's predicted state and join the step's
+    active set when near slack: the contact force is the one of a run that watches every dropper
+    in every step, though droppers go slack outside the window."""
+    s = load_scenario(scenario, overrides)
+    system = build_system(s)
+    every, outside_all, _ = _force_and_slack_outside(system, s.solver.dt_s, 5000.0)
+    lam, outside, st = _force_and_slack_outside(system, s.solver.dt_s, s.solver.dropper_window_m)
+    assert s.solver.dropper_window_m == 20.0
+    assert outside_all > 10 and outside > 10  # slack droppers the window alone would miss
+    assert st.missed_slack == 0
+    assert np.abs(lam - every).max() < 1e-6
+
+
+def test_droppers_in_the_wake_skip_few_checks(monkeypatch):
+    """Behind the pantograph, waves in flight can take a dropper's tension faster than its rate
+    and curvature tell: letting those droppers skip as many checks as the far ones misses slack
+    ones on the quick en50318 run (and changes the force); the wake limit catches them all."""
+    s = load_scenario("en50318", EN_QUICK_300)
+    system = build_system(s)
+    every, _, _ = _force_and_slack_outside(system, s.solver.dt_s, 5000.0)
+    monkeypatch.setattr(modal_mod, "WAKE_M", 0.0)
+    lam, _, st = _force_and_slack_outside(system, s.solver.dt_s, s.solver.dropper_window_m)
+    assert st.missed_slack > 0
+    assert np.abs(lam - every).max() > 0.01
