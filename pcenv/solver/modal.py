@@ -206,6 +206,8 @@ class ModalStepper:
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)
         self._sup_x = np.ascontiguousarray(geo.x_m[self._sup_nodes], dtype=float)
         self._dof_map = {int(d): (i, a) for a in range(5) for i, d in enumerate(md.node_dof[:, a]) if d >= 0}
+        self._no_records = _empty_records(self)  # what a run that records nothing passes
+        self._no_extra = np.zeros(npan)
 
     def _pan_blocks(self) -> np.ndarray:
         """(n_pan_dof, 2): the first and one-past-last pantograph DOF of each DOF's pantograph (the
@@ -387,20 +389,19 @@ class ModalStepper:
 
     # ------------------------------------------------------------------ stepping
     def _extra(self, extra_force) -> np.ndarray:
-        npan = self.system.n_dof - self.n_cat
         if extra_force is None:
-            return np.zeros(npan)
+            return self._no_extra  # read only by the kernel
         f = np.asarray(extra_force, dtype=float)
         if f.shape != (self.system.n_dof,):
             raise ValueError(f"extra_force must have shape ({self.system.n_dof},), got {f.shape}")
-        if np.any(f[: self.n_cat] != 0.0):
+        if f[: self.n_cat].any():
             raise ValueError("the modal solver takes extra forces on pantograph DOFs only")
         return np.ascontiguousarray(f[self.n_cat:])
 
     def run(self, n_steps: int, extra_force=None, rec=None, record_every: int = 0, rec0: int = 0) -> int:
         """Advance ``n_steps`` (the same extra force on each); returns the records written."""
         if rec is None:
-            rec = _empty_records(self)
+            rec = self._no_records  # nothing is written where nothing is recorded
             record_every = 0
         code, step, n_rec = kern.run_steps(
             int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
