@@ -2,15 +2,16 @@
 
 Every (case, solver) runs in its own fresh process, one after the other, so that its peak
 memory is its own and no run slows another. In each, the solver is set up and warmed up
-(a short run: the compiled kernels load, the caches fill) before the timed run. The modal
-solver's set-up is measured twice: from an empty modal cache (``cold_start_s``, in a
-private cache folder; the compiled kernels are already on disk) and from a warm one
-(``warm_start_s``). The reference solver is timed over ``reference_sim_s`` simulated seconds
+(a short run: the compiled kernels load, the caches fill) before the timed runs (the fastest of
+a few repeats is kept). The modal solver's set-up is measured twice: from an empty modal cache
+(``cold_start_s``, in a private cache folder; the compiled kernels are already on disk) and from
+a warm one (``warm_start_s``). The reference solver is timed over ``reference_sim_s`` simulated seconds
 (its cost per step is steady), the modal one over the whole run.
 """
 
 from __future__ import annotations
 
+import math
 import multiprocessing as mp
 import os
 import resource
@@ -29,6 +30,9 @@ CASES = [
     ("en50318-300-0.5ms", "en50318", ["speed_kmh=300", "solver.dt_s=0.0005"], ("modal",)),
     ("seed-350-hybrid-0.5ms", "seed-350-hybrid", ["solver.dt_s=0.0005"], ("modal",)),
 ]
+# each timed run is repeated and the fastest kept (a busy machine only ever slows a run down); the
+# modal runs last a fraction of a second, the reference's several seconds
+MODAL_REPEATS, REFERENCE_REPEATS = 5, 2
 QUICK = ["catenary.mesh.element_length_m=0.5", "solver.dt_s=0.001", "end_m=200", "section_m=[100, 180]"]
 SPANS = (5, 10, 20, 40)
 
@@ -59,23 +63,29 @@ def _run_one(name: str, scenario: str, overrides: list[str], solver: str, refere
             if st.cache_hit:
                 out["warm_start_s"] = out["setup_s"]
             st.run(20)  # warm-up
-            st.reset()
             n = int(round(s.duration_s / s.solver.dt_s))
-            t0 = time.perf_counter()
-            st.run(n)
-            wall = time.perf_counter() - t0
+            wall = math.inf
+            for _ in range(MODAL_REPEATS):
+                st.reset()
+                t0 = time.perf_counter()
+                st.run(n)
+                wall = min(wall, time.perf_counter() - t0)
+            out["repeats"] = MODAL_REPEATS
             out["missed_slack"] = st.missed_slack
         else:
             st = ReferenceStepper(system, s.solver.dt_s, s.solver.hht_alpha)
             out["setup_s"] = time.perf_counter() - t0
             for _ in range(20):
                 st.step()
-            st.reset()
             n = int(round(min(s.duration_s, reference_sim_s) / s.solver.dt_s))
-            t0 = time.perf_counter()
-            for _ in range(n):
-                st.step()
-            wall = time.perf_counter() - t0
+            wall = math.inf
+            for _ in range(REFERENCE_REPEATS):
+                st.reset()
+                t0 = time.perf_counter()
+                for _ in range(n):
+                    st.step()
+                wall = min(wall, time.perf_counter() - t0)
+            out["repeats"] = REFERENCE_REPEATS
         sim = n * s.solver.dt_s
         out.update(sim_s=sim, wall_s=wall, rtf=sim / wall, n_dof=system.n_dof, peak_rss_mb=_peak_rss_mb(),
                    dt_s=s.solver.dt_s, element_length_m=s.catenary.mesh.element_length_m)

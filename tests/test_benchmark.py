@@ -19,6 +19,7 @@ def test_run_case_reports_the_issue_schema(solver, tmp_path):
         assert key in r
     assert r["solver"] == solver
     assert r["rtf"] == pytest.approx(r["sim_s"] / r["wall_s"])
+    assert r["repeats"] >= 2  # the fastest of the repeated timed runs
     steps = r["sim_s"] / r["dt_s"]
     assert steps == pytest.approx(round(steps))
     if solver == "modal":
