@@ -372,7 +372,8 @@ class ModalStepper:
 
     @property
     def missed_slack(self) -> int:
-        """Droppers found already slack by the periodic check outside the watched window."""
+        """Droppers a check outside the watched window found slack after skipping checks (they may
+        have slackened unwatched)."""
         return int(self._st[14][1])
 
     @property
