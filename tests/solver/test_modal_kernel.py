@@ -89,10 +89,10 @@ def test_a_singular_pantograph_mass_falls_back_to_hht_with_a_warning(monkeypatch
 EN_QUICK_300 = ["catenary.mesh.element_length_m=0.5", "speed_kmh=300", "end_m=400", "section_m=[200, 320]"]
 
 
-def _force_and_slack_outside(system, dt_s, window_m, behind_m=20.0, ahead_m=10.0):
+def _force_and_slack_outside(system, dt_s, window_m, behind_m=20.0, ahead_m=10.0, scheme="exact"):
     """Contact forces of a run stepped one step at a time, and how many (step, dropper) pairs were
     slack outside the default window (where only the in-step check can find them)."""
-    st = ModalStepper(system, dt_s, dropper_window_m=window_m)
+    st = ModalStepper(system, dt_s, dropper_window_m=window_m, scheme=scheme)
     n = 2500
     lam = np.zeros((n, len(system.collectors)))
     x_d = st._mod[14]
@@ -106,15 +106,20 @@ def _force_and_slack_outside(system, dt_s, window_m, behind_m=20.0, ahead_m=10.0
     return lam, outside, st
 
 
-@pytest.mark.parametrize("scenario, overrides", [("en50318", EN_QUICK_300), ("seed-350-hybrid", SEED_QUICK)])
-def test_dropper_window_and_checks_give_what_watching_every_dropper_gives(scenario, overrides):
+@pytest.mark.parametrize("scenario, overrides, scheme", [
+    ("en50318", EN_QUICK_300, "exact"), ("seed-350-hybrid", SEED_QUICK, "exact"),
+    ("en50318", EN_QUICK_300, "hht"),  # HHT predicts no velocity: the check takes the step's start
+    ("seed-350-rigid", SEED_QUICK + ["pantograph_offsets_m=[0.0, 100.0]", "start_m=125", "end_m=300",
+                                     "section_m=[150, 195]"], "exact"),  # one window over two pantographs
+])
+def test_dropper_window_and_checks_give_what_watching_every_dropper_gives(scenario, overrides, scheme):
     """Droppers outside the window are checked in the step's predicted state and join the step's
     active set when near slack: the contact force is the one of a run that watches every dropper
     in every step, though droppers go slack outside the window."""
     s = load_scenario(scenario, overrides)
     system = build_system(s)
-    every, outside_all, _ = _force_and_slack_outside(system, s.solver.dt_s, 5000.0)
-    lam, outside, st = _force_and_slack_outside(system, s.solver.dt_s, s.solver.dropper_window_m)
+    every, outside_all, _ = _force_and_slack_outside(system, s.solver.dt_s, 5000.0, scheme=scheme)
+    lam, outside, st = _force_and_slack_outside(system, s.solver.dt_s, s.solver.dropper_window_m, scheme=scheme)
     assert s.solver.dropper_window_m == 20.0
     assert outside_all > 10 and outside > 10  # slack droppers the window alone would miss
     assert st.missed_slack == 0
