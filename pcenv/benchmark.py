@@ -41,6 +41,17 @@ def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # Linux reports KiB
 
 
+def _fastest(reset, run, repeats: int) -> float:
+    """Wall seconds of the fastest of ``repeats`` runs, each from ``reset()``."""
+    wall = math.inf
+    for _ in range(repeats):
+        reset()
+        t0 = time.perf_counter()
+        run()
+        wall = min(wall, time.perf_counter() - t0)
+    return wall
+
+
 def _run_one(name: str, scenario: str, overrides: list[str], solver: str, reference_sim_s: float,
              cache_dir: str | None, queue) -> None:
     """Child process: set up, warm up, time; puts a result dict (or an error string) on the queue."""
@@ -64,12 +75,7 @@ def _run_one(name: str, scenario: str, overrides: list[str], solver: str, refere
                 out["warm_start_s"] = out["setup_s"]
             st.run(20)  # warm-up
             n = int(round(s.duration_s / s.solver.dt_s))
-            wall = math.inf
-            for _ in range(MODAL_REPEATS):
-                st.reset()
-                t0 = time.perf_counter()
-                st.run(n)
-                wall = min(wall, time.perf_counter() - t0)
+            wall = _fastest(st.reset, lambda: st.run(n), MODAL_REPEATS)
             out["repeats"] = MODAL_REPEATS
             out["missed_slack"] = st.missed_slack
         else:
@@ -78,13 +84,12 @@ def _run_one(name: str, scenario: str, overrides: list[str], solver: str, refere
             for _ in range(20):
                 st.step()
             n = int(round(min(s.duration_s, reference_sim_s) / s.solver.dt_s))
-            wall = math.inf
-            for _ in range(REFERENCE_REPEATS):
-                st.reset()
-                t0 = time.perf_counter()
+
+            def run_reference():
                 for _ in range(n):
                     st.step()
-                wall = min(wall, time.perf_counter() - t0)
+
+            wall = _fastest(st.reset, run_reference, REFERENCE_REPEATS)
             out["repeats"] = REFERENCE_REPEATS
         sim = n * s.solver.dt_s
         out.update(sim_s=sim, wall_s=wall, rtf=sim / wall, n_dof=system.n_dof, peak_rss_mb=_peak_rss_mb(),

@@ -17,13 +17,48 @@ import numpy as np
 from numba import njit
 
 from pcenv.solver.modal_contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal_ops import (FM, axpy, dot, dot2, dot3, dot4, dots4, newmark, predict, predict4, project, row_axpy,
-                                    row_dot, solve_in_place, update, update_direct, update_direct4)
+from pcenv.solver.modal_ops import (FM, axpy, dot, dot3, dot4, dots4, newmark, predict, predict4, project,
+                                    row_axpy, row_dot, solve_in_place, update, update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
 ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_NONFINITE, ERR_SINGULAR = 1, 2, 3, 6, 7
 __all__ = ["run_steps", "geometry", "residual_entry", "solve_in_place", "ERR_CYCLE", "ERR_ITER", "ERR_DIVERGED",
            "ERR_OFF_STRIP", "ERR_OFF_LINE", "ERR_NONFINITE", "ERR_SINGULAR"]
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR):
+    """Dropper d's elongation per unit contact force of collector j over a step (HR: the modal
+    response over the step and the residual part)."""
+    acc = 0.0
+    for ei in range(n_ent[j]):
+        acc += ent_w[j, ei] * HR[d, ent_node[j, ei], ent_type[j, ei]]
+    return acc
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def check_schedule(margin, sd, rate_last, steps_since, k, dt, check_every, n_max):
+    """A dropper's check outside the window: tension ``margin`` (N) and elongation rate ``sd``,
+    with its rate at the last look ``rate_last`` (NaN: none) ``steps_since`` steps ago, and
+    stiffness k. Returns (near slack: a candidate in this step; checks until the next one;
+    found slack after skipping, i.e. it may have slackened unwatched)."""
+    # what the tension can lose before the next check: its rate and (from the rate at the last
+    # look) its curvature, twice over
+    T = check_every * dt
+    fresh = np.isnan(rate_last)
+    curv = 0.0 if fresh else abs(sd - rate_last) / (steps_since * dt)
+    reserve = 2.0 * k * (abs(sd) * T + 0.5 * curv * T * T)
+    missed = margin < 0.0 and not fresh and steps_since > check_every
+    n_int = 1
+    if margin >= reserve and not fresh:
+        # one far from slack skips checks while its margin holds four times what the rate and
+        # curvature could take over the longer interval
+        while n_int < n_max:
+            Tn = (n_int + 1) * T
+            if margin < 4.0 * k * (abs(sd) * Tn + 0.5 * curv * Tn * Tn):
+                break
+            n_int += 1
+    return margin < reserve, n_int, missed
 
 
 @njit(cache=True, fastmath=FM)
@@ -176,34 +211,18 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if look_w[l]:
                 next_d[d] = 0  # checked in the first step it is out of the window
             else:
-                # tension (N) if this step's contact forces are the last ones (what the solve adds:
-                # their modal response over the step and the residual part, HR)
+                # tension (N) if this step's contact forces are the last ones (what the solve adds)
                 sr = s
                 for j in range(nc):
-                    for ei in range(n_ent[j]):
-                        sr -= lam_c[j] * ent_w[j, ei] * HR[d, ent_node[j, ei], ent_type[j, ei]]
-                margin = drop_k[d] * (sr + drop_off[d])
-                # what the tension can lose before the next check: its rate and (from the rate at
-                # the last look) its curvature, twice over
-                T = check_every * dt
-                fresh = np.isnan(rate_d[d])
-                curv = 0.0 if fresh else abs(sd - rate_d[d]) / ((step - last_d[d]) * dt)
-                reserve = 2.0 * drop_k[d] * (abs(sd) * T + 0.5 * curv * T * T)
-                if margin < 0.0 and not fresh and step - last_d[d] > check_every:
-                    counters[1] += 1  # slack when checked after skipping: it may have slackened unwatched
-                n_int = 1
-                if margin >= reserve and not fresh:
-                    # one far from slack skips checks while its margin holds four times what the
-                    # rate and curvature could take over the longer interval; fewer in the wake
-                    # behind the collectors, where waves in flight can take it faster
-                    n_max = wake_skip if drop_x[d] >= xmin - wake_m and drop_x[d] < xmin else max_skip
-                    while n_int < n_max:
-                        Tn = (n_int + 1) * T
-                        if margin < 4.0 * drop_k[d] * (abs(sd) * Tn + 0.5 * curv * Tn * Tn):
-                            break
-                        n_int += 1
+                    sr -= lam_c[j] * contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
+                # fewer skipped checks in the wake behind the collectors, where waves in flight can
+                # take a dropper's tension faster than its rate and curvature tell
+                n_max = wake_skip if drop_x[d] >= xmin - wake_m and drop_x[d] < xmin else max_skip
+                near, n_int, missed = check_schedule(drop_k[d] * (sr + drop_off[d]), sd, rate_d[d], step - last_d[d],
+                                                     drop_k[d], dt, check_every, n_max)
+                if missed:
+                    counters[1] += 1
                 next_d[d] = step + n_int * check_every
-                near = margin < reserve
             rate_d[d] = sd
             last_d[d] = step
             if not near:
@@ -268,9 +287,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             for jj in range(nc, n_i):
                 G[ii, jj] = Gdd[d, cand[jj]]
             for j in range(nc):
-                acc = 0.0
-                for ei in range(n_ent[j]):
-                    acc += ent_w[j, ei] * HR[d, ent_node[j, ei], ent_type[j, ei]]
+                acc = contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
                 G[ii, j] = acc
                 G[j, ii] = acc
         # --- active set: guess, solve, update until the set repeats

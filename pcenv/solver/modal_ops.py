@@ -23,17 +23,6 @@ def dot(a, b):
 
 
 @njit(cache=True, fastmath=FM)
-def dot2(a, b, c):
-    """(a . b, a . c) in one pass over a."""
-    s1 = 0.0
-    s2 = 0.0
-    for k in range(a.size):
-        s1 += a[k] * b[k]
-        s2 += a[k] * c[k]
-    return s1, s2
-
-
-@njit(cache=True, fastmath=FM)
 def dot4(a1, b1, a2, b2, a3, b3, a4, b4):
     """a1 . b1 + a2 . b2 + a3 . b3 + a4 . b4 in one pass (views of equal length)."""
     acc = 0.0
