@@ -199,8 +199,8 @@ class ModalStepper:
                     np.zeros((self.max_iter + 1, ni), dtype=np.bool_), np.zeros(ni), np.zeros((ni, ni)),
                     np.zeros(ni), np.zeros(nc), self._v_pred, np.zeros(nc), np.zeros((nc, nc)),
                     self._lat_cache, np.zeros((nc, npan)), np.zeros((nc, npan)), np.zeros(npan),
-                    np.zeros(npan), np.zeros(npan), np.zeros(nd, dtype=np.int64), np.zeros(nd, dtype=np.bool_),
-                    np.zeros(nd), np.zeros(nd))
+                    np.zeros(npan), np.zeros(npan), np.zeros(nd, dtype=np.int64),
+                    np.zeros(nd), np.zeros(nd), np.zeros(max(ni, 4), dtype=np.int64), np.zeros(max(ni, 4)))
         sup = cat.support_uplift_dofs
         node_of_v = {int(d): i for i, d in enumerate(md.node_dof[:, 0]) if d >= 0}
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)

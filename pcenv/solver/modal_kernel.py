@@ -17,7 +17,7 @@ import numpy as np
 from numba import njit
 
 from pcenv.solver.modal_contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal_ops import (FM, axpy, dot, dot3, dot4, dots4, newmark, predict, predict4, project,
+from pcenv.solver.modal_ops import (FM, axpy, dot, dot3, dot4, newmark, predict, predict4, project, row_dots,
                                     row_axpy, row_dot, solve_in_place, update, update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
@@ -61,6 +61,16 @@ def check_schedule(margin, sd, rate_last, steps_since, k, dt, check_every, n_max
     return margin < reserve, n_int, missed
 
 
+@njit(cache=True, fastmath=FM, inline="always")
+def update_row(src, phic, phid, k0, k1):
+    """Modes k0:k1 of an interface's modal row: collector ``src``'s contact vector, or (from the
+    number of collectors on) dropper ``src - nc``'s elongation."""
+    nc = phic.shape[0]
+    if src < nc:
+        return phic[src, k0:k1]
+    return phid[src - nc, k0:k1]
+
+
 @njit(cache=True, fastmath=FM)
 def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f_extra_p, drop_window,
               drop_ahead, check_every, max_skip, wake_m, wake_skip, max_iter, record_every, rec0):
@@ -77,7 +87,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
      nrm_last, rate_d, next_d, live) = st
     (phic, prow_all, ent_node, ent_type, ent_w, n_ent, offs, rows, normal, q_pred, p_pred, rhs_m, rhs_p,
      fex_m, fex_p, cand, alist, s_pred, s_cur, G, kap, sig, o_all, act, act_new, seen, lam, lhs, bvec,
-     x_all, v_pred, sm, gm, lat_c, ypan, yvel, pv_pred, f_n, f_k, look, look_w, look_s, look_sd) = wk
+     x_all, v_pred, sm, gm, lat_c, ypan, yvel, pv_pred, f_n, f_k, look, look_s, look_sd, u_src, u_w) = wk
     (r_t, r_x, r_f, r_fxyz, r_disp, r_acc, r_sup, r_slack, r_iter, sup_nodes, sup_x, sup_every) = rec
     nc = col_x0.size
     nd = drop_x.size
@@ -188,29 +198,32 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             xmin = min(xmin, x_all[j])
             xmax = max(xmax, x_all[j])
         vel = v_pred if scheme != 0 else qd  # HHT predicts no velocity: the start of the step's
+        # the watched ones first (only their elongation is needed), then those due for a check (its
+        # rate too): their elongations in the predicted state
         n_l = 0
         for d in range(nd):
-            watch = act_d[d] or (drop_x[d] >= xmin - drop_window and drop_x[d] <= xmax + drop_ahead)
-            if watch or (check_every > 0 and next_d[d] <= step):
+            if act_d[d] or (drop_x[d] >= xmin - drop_window and drop_x[d] <= xmax + drop_ahead):
                 look[n_l] = d
-                look_w[n_l] = watch
                 n_l += 1
-        # their elongations and rates in the predicted state, four rows to a pass over the modes
-        # (the rows are the traffic; q_pred and vel are read once for four)
-        for g in range(0, n_l, 4):
-            d0, d1, d2, d3 = look[g], look[min(g + 1, n_l - 1)], look[min(g + 2, n_l - 1)], look[min(g + 3, n_l - 1)]
-            m0 = min(min(phid_m0[d0], phid_m0[d1]), min(phid_m0[d2], phid_m0[d3]))
-            m1 = max(max(phid_m1[d0], phid_m1[d1]), max(phid_m1[d2], phid_m1[d3]))
-            dots4(phid[d0, m0:m1], phid[d1, m0:m1], phid[d2, m0:m1], phid[d3, m0:m1], q_pred[m0:m1], vel[m0:m1],
-                  look_s, look_sd, g)
+        n_w = n_l
+        if check_every > 0:
+            for d in range(nd):
+                if next_d[d] <= step and not (act_d[d] or (drop_x[d] >= xmin - drop_window
+                                                           and drop_x[d] <= xmax + drop_ahead)):
+                    look[n_l] = d
+                    n_l += 1
+        row_dots(phid, look, 0, n_w, phid_m0, phid_m1, q_pred, vel, False, look_s, look_sd)
+        row_dots(phid, look, n_w, n_l, phid_m0, phid_m1, q_pred, vel, True, look_s, look_sd)
         n_i = nc
         for l in range(n_l):
             d = look[l]
-            s, sd = look_s[l], look_sd[l]
+            s = look_s[l]
             near = True  # a candidate in this step
-            if look_w[l]:
+            if l < n_w:
                 next_d[d] = 0  # checked in the first step it is out of the window
+                rate_d[d] = np.nan  # (no rate here: that first check is followed by another)
             else:
+                sd = look_sd[l]
                 # tension (N) if this step's contact forces are the last ones (what the solve adds)
                 sr = s
                 for j in range(nc):
@@ -223,7 +236,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                 if missed:
                     counters[1] += 1
                 next_d[d] = step + n_int * check_every
-            rate_d[d] = sd
+                rate_d[d] = sd
             last_d[d] = step
             if not near:
                 continue
@@ -355,17 +368,13 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         # --- update the state with this step's interface forces
         for j in range(nc):
             lam_c[j] = lam[j]
-        drop_forces = False
-        for ii in range(nc, n_i):
-            if lam[ii] != 0.0:
-                drop_forces = True
-        direct = nc <= 4 and not drop_forces  # contact forces only: fused into the update below
-        if not direct:
-            for k in range(nm):
-                rhs_m[k] = 0.0
-            for j in range(nc):
-                if lam[j] != 0.0:
-                    axpy(lam[j], phic[j], rhs_m)
+        # the modal force of this step's interface forces, row by row: the contacts, then the slack
+        # droppers; up to four rows are summed on the fly in the update, more through rhs_m first
+        n_u = 0
+        for j in range(nc):
+            u_src[n_u] = j
+            u_w[n_u] = lam[j]
+            n_u += 1
         for d in range(nd):
             lam_d[d] = 0.0
             act_d[d] = False
@@ -374,11 +383,28 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             lam_d[d] = lam[ii]
             act_d[d] = act[ii]
             if lam[ii] != 0.0:
+                u_src[n_u] = nc + d
+                u_w[n_u] = lam[ii]
+                n_u += 1
                 m0, m1 = phid_m0[d], phid_m1[d]
-                axpy(lam[ii], phid[d, m0:m1], rhs_m[m0:m1])
                 for b in range(blk.shape[0]):
                     if blk[b, 0] < m1 and blk[b, 1] > m0:
                         live[b] = True
+        direct = n_u <= 4
+        if not direct:
+            for k in range(nm):
+                rhs_m[k] = 0.0
+            for r in range(n_u):
+                if u_w[r] != 0.0:
+                    if u_src[r] < nc:
+                        axpy(u_w[r], phic[u_src[r]], rhs_m)
+                    else:
+                        d = u_src[r] - nc
+                        m0, m1 = phid_m0[d], phid_m1[d]
+                        axpy(u_w[r], phid[d, m0:m1], rhs_m[m0:m1])
+        for r in range(n_u, 4):  # rows past the last: the first again, with no weight
+            u_src[r] = u_src[0]
+            u_w[r] = 0.0
         for i in range(npan):
             rhs_p[i] = 0.0
         for j in range(nc):
@@ -394,14 +420,16 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if not live[b]:
                 continue
             k0, k1 = blk[b, 0], blk[b, 1]
-            if direct and nc <= 2:
+            if direct and n_u <= 2:
                 tot += update_direct(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                     phic[0, k0:k1], phic[nc - 1, k0:k1], lam[0], lam[1] if nc == 2 else 0.0,
-                                     q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
+                                     update_row(u_src[0], phic, phid, k0, k1), update_row(u_src[1], phic, phid, k0, k1),
+                                     u_w[0], u_w[1], q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1],
+                                     c0, c1, c2, c3, c4, c5)
             elif direct:
                 tot += update_direct4(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                      phic[0, k0:k1], phic[1, k0:k1], phic[2, k0:k1], phic[nc - 1, k0:k1], lam[0],
-                                      lam[1], lam[2], lam[3] if nc == 4 else 0.0, q[k0:k1], qd[k0:k1],
+                                      update_row(u_src[0], phic, phid, k0, k1), update_row(u_src[1], phic, phid, k0, k1),
+                                      update_row(u_src[2], phic, phid, k0, k1), update_row(u_src[3], phic, phid, k0, k1),
+                                      u_w[0], u_w[1], u_w[2], u_w[3], q[k0:k1], qd[k0:k1],
                                       qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
             else:
                 tot += update(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1], rhs_m[k0:k1],

@@ -33,8 +33,7 @@ def dot4(a1, b1, a2, b2, a3, b3, a4, b4):
 
 @njit(cache=True, fastmath=FM)
 def dots4(r0, r1, r2, r3, x, y, out_x, out_y, at):
-    """r_i . x into out_x[at + i] and r_i . y into out_y[at + i] for four rows in one pass (the
-    entries past the end of out_x are left alone: a short group repeats its last row)."""
+    """r_i . x into out_x[at + i] and r_i . y into out_y[at + i] for four rows in one pass."""
     sx0, sx1, sx2, sx3 = 0.0, 0.0, 0.0, 0.0
     sy0, sy1, sy2, sy3 = 0.0, 0.0, 0.0, 0.0
     for k in range(x.size):
@@ -47,11 +46,56 @@ def dots4(r0, r1, r2, r3, x, y, out_x, out_y, at):
         sy1 += r1[k] * b
         sy2 += r2[k] * b
         sy3 += r3[k] * b
-    sx = (sx0, sx1, sx2, sx3)
-    sy = (sy0, sy1, sy2, sy3)
-    for i in range(min(4, out_x.size - at)):
-        out_x[at + i] = sx[i]
-        out_y[at + i] = sy[i]
+    out_x[at], out_x[at + 1], out_x[at + 2], out_x[at + 3] = sx0, sx1, sx2, sx3
+    out_y[at], out_y[at + 1], out_y[at + 2], out_y[at + 3] = sy0, sy1, sy2, sy3
+
+
+@njit(cache=True, fastmath=FM)
+def dots4x(r0, r1, r2, r3, x, out_x, at):
+    """:func:`dots4` without the second vector."""
+    s0, s1, s2, s3 = 0.0, 0.0, 0.0, 0.0
+    for k in range(x.size):
+        a = x[k]
+        s0 += r0[k] * a
+        s1 += r1[k] * a
+        s2 += r2[k] * a
+        s3 += r3[k] * a
+    out_x[at], out_x[at + 1], out_x[at + 2], out_x[at + 3] = s0, s1, s2, s3
+
+
+@njit(cache=True, fastmath=FM)
+def dot2(r, x, y):
+    """(r . x, r . y) in one pass."""
+    sx, sy = 0.0, 0.0
+    for k in range(x.size):
+        sx += r[k] * x[k]
+        sy += r[k] * y[k]
+    return sx, sy
+
+
+@njit(cache=True, fastmath=FM)
+def row_dots(rows, which, lo, hi, m0_of, m1_of, x, y, with_y, out_x, out_y):
+    """out_x[l] = rows[which[l]] . x (and out_y[l] = rows[which[l]] . y if with_y) for l in
+    lo:hi: four rows to a pass over the columns (x and y are read once for four), then one by one
+    (no row is summed twice). Each row is nonzero only in columns m0_of[r]:m1_of[r]."""
+    g = lo
+    while g + 4 <= hi:
+        d0, d1, d2, d3 = which[g], which[g + 1], which[g + 2], which[g + 3]
+        m0 = min(min(m0_of[d0], m0_of[d1]), min(m0_of[d2], m0_of[d3]))
+        m1 = max(max(m1_of[d0], m1_of[d1]), max(m1_of[d2], m1_of[d3]))
+        if with_y:
+            dots4(rows[d0, m0:m1], rows[d1, m0:m1], rows[d2, m0:m1], rows[d3, m0:m1], x[m0:m1], y[m0:m1],
+                  out_x, out_y, g)
+        else:
+            dots4x(rows[d0, m0:m1], rows[d1, m0:m1], rows[d2, m0:m1], rows[d3, m0:m1], x[m0:m1], out_x, g)
+        g += 4
+    for l in range(g, hi):
+        d = which[l]
+        m0, m1 = m0_of[d], m1_of[d]
+        if with_y:
+            out_x[l], out_y[l] = dot2(rows[d, m0:m1], x[m0:m1], y[m0:m1])
+        else:
+            out_x[l] = dot(rows[d, m0:m1], x[m0:m1])
 
 
 @njit(cache=True, fastmath=FM)
