@@ -92,17 +92,20 @@ class Actuator:
 
     def step(self, command_N) -> np.ndarray:
         """Advance one solver step with ``command_N`` held over it; returns the applied force (a copy)."""
-        p = self.params
-        fmax = p.max_force_N
-        cmd = np.minimum(np.maximum(np.asarray(command_N, dtype=float).reshape(self.n), -fmax), fmax)
+        fmax, k, dmax = self.params.max_force_N, self._k, self._max_step
+        cmd = np.asarray(command_N, dtype=float).reshape(self.n)
+        force = self.force_N
+        line = self._line[self._head] if self.delay_steps else None
+        # element by element in Python floats: the same IEEE arithmetic as array operations, without
+        # their per-call overhead on these few actuators
+        for i in range(self.n):
+            c = min(max(float(cmd[i]), -fmax), fmax)
+            if line is not None:
+                c, line[i] = float(line[i]), c
+            change = k * (c - float(force[i]))
+            if dmax != math.inf:
+                change = min(max(change, -dmax), dmax)
+            force[i] = min(max(float(force[i]) + change, -fmax), fmax)
         if self.delay_steps:
-            delayed = self._line[self._head].copy()
-            self._line[self._head] = cmd
             self._head = (self._head + 1) % self.delay_steps
-        else:
-            delayed = cmd
-        change = self._k * (delayed - self.force_N)
-        if self._max_step != math.inf:
-            change = np.minimum(np.maximum(change, -self._max_step), self._max_step)
-        self.force_N = np.minimum(np.maximum(self.force_N + change, -fmax), fmax)
-        return self.force_N.copy()
+        return force.copy()

@@ -143,4 +143,4 @@ def scale_and_clip(raw: np.ndarray, scale: np.ndarray, low: np.ndarray, high: np
     """Scaled, clipped float32 observation; non-finite entries are set to 0 (never NaN out)."""
     x = raw / scale
     x = np.where(np.isfinite(x), x, 0.0)
-    return np.clip(x, low, high).astype(np.float32)
+    return np.minimum(np.maximum(x, low), high).astype(np.float32)  # (np.clip: the same, 3x the overhead)

@@ -131,6 +131,19 @@ class _Pan:
     frame: np.ndarray  # (n,) uplift direction, normalised for displacement
     idx: np.ndarray  # global DOFs of the actuator force
     w: np.ndarray  # its generalised direction on them
+    idx_p: np.ndarray  # the same DOFs counted from the first pantograph DOF
+
+
+def _pantograph_step(stepper):
+    """The stepper's ``step_pantographs`` (a step with forces on the pantographs' DOFs alone, which
+    spares a full-length force vector), or None where the class that defines ``step`` last does not
+    define it too: a subclass or wrapper that changes ``step`` keeps every step going through it."""
+    for klass in type(stepper).__mro__:
+        if "step_pantographs" in klass.__dict__:
+            return stepper.step_pantographs
+        if "step" in klass.__dict__:
+            return None
+    return None
 
 
 @dataclass
@@ -405,7 +418,7 @@ class PantographEnv(gym.Env):
             raise ValueError(f"action={_short(raw.tolist())}: must be finite (NaN/inf given); values in [-1, 1], "
                              "out-of-range values are clipped")
         # clipped in the given dtype first (a float16 or long double beyond float64's range is out of range)
-        return np.clip(raw, -1.0, 1.0).astype(float)
+        return np.minimum(np.maximum(raw, -1.0), 1.0).astype(float)  # (np.clip: the same, 3x the overhead)
 
     def _check_options(self, options) -> dict:
         if options is None:
@@ -453,7 +466,7 @@ class PantographEnv(gym.Env):
             nz = np.flatnonzero(fdir)
             off = system.pantograph_offsets[i]
             out.append(_Pan(off, pg.n_dof, rows, np.asarray(pg.collector_mass_kg, float), up / float(up @ up),
-                            nz + off, fdir[nz].copy()))
+                            nz + off, fdir[nz].copy(), nz + off - system.catenary.n_dof))
         return out
 
     # ------------------------------------------------------------------ gymnasium API
@@ -638,13 +651,18 @@ class PantographEnv(gym.Env):
         error = None
         i0 = ep.n_rec
         filtering = self._filtering
+        step_pan = _pantograph_step(st)
+        n_f = n - entry.system.catenary.n_dof if step_pan is not None else n
         for _ in range(self.n_substeps):
             f_act = ep.actuator.step(cmd)
-            force = np.zeros(n)
+            force = np.zeros(n_f)
             for p, pan in enumerate(entry.pans):
-                force[pan.idx] += f_act[p] * pan.w
+                force[pan.idx_p if step_pan is not None else pan.idx] += f_act[p] * pan.w
             try:
-                st.step(force)
+                if step_pan is not None:
+                    step_pan(force)
+                else:
+                    st.step(force)
             except SimulationError as exc:
                 error = str(exc)
                 break
@@ -659,7 +677,8 @@ class PantographEnv(gym.Env):
                     ep.filt[g] += self._gains[g] * (true[g] - ep.filt[g])
         i1 = ep.n_rec
         ep.rec_F[i0:i1] = ep.rec_Fc[i0:i1].reshape(i1 - i0, n_p, nc).sum(axis=2)
-        true = self._sense(entry, ep.rec_act[i1 - 1], ep.rec_Fc[i1 - 1])
+        if not (filtering and error is None):  # (filtering: the last substep sensed this state already)
+            true = self._sense(entry, ep.rec_act[i1 - 1], ep.rec_Fc[i1 - 1])
         if not filtering:
             ep.filt = {g: true[g].copy() for g in SENSOR_GROUPS}
         ep.k += 1
@@ -687,7 +706,8 @@ class PantographEnv(gym.Env):
             ep.ft_hist[1:] = ep.ft_hist[:-1].copy()
             ep.ft_hist[0] = meas["force_N"]
         info = {**self._state_info(ep, true), "command_force_N": cmd.copy(),
-                "mean_pantograph_force_N": F_pan.mean(axis=0) if i1 > i0 else ep.rec_F[i1 - 1].copy(),
+                "mean_pantograph_force_N": (np.add.reduce(F_pan, axis=0) / (i1 - i0) if i1 > i0  # = mean(axis=0)
+                                            else ep.rec_F[i1 - 1].copy()),
                 "target_force_N": ep.target_N, "speed_kmh": ep.speed_kmh}
         for name in REWARD_TERMS:
             info[f"reward_{name}"] = terms[name]

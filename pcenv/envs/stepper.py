@@ -6,7 +6,9 @@ state, which is how the environments apply a new uplift too), ``step(extra_force
 the state vectors ``u``, ``v``, ``a``, ``lam_c`` and ``contact_normal`` (the unit normal at each
 contact, the contact force's direction) of
 :class:`pcenv.solver.reference.ReferenceStepper`, and raise :class:`pcenv.errors.SimulationError`
-when a step fails. Factories must be module-level functions so that environments pickle.
+when a step fails. Factories must be module-level functions so that environments pickle. A stepper
+may also offer ``step_pantographs(force_N)``, the step with an extra force on the pantographs' DOFs
+only (as both solvers do): the environments then call it instead of ``step``.
 """
 
 from __future__ import annotations

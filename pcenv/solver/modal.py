@@ -404,9 +404,12 @@ class ModalStepper:
         if rec is None:
             rec = self._no_records  # nothing is written where nothing is recorded
             record_every = 0
+        return self._run(n_steps, self._extra(extra_force), rec, record_every, rec0)
+
+    def _run(self, n_steps: int, f_extra_p: np.ndarray, rec, record_every: int, rec0: int) -> int:
         code, step, n_rec = kern.run_steps(
             int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
-            self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, self._extra(extra_force),
+            self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, f_extra_p,
             float(self.dropper_window_m), float(AHEAD_FRACTION * self.dropper_window_m), CHECK_EVERY, MAX_SKIP,
             float(WAKE_M), int(WAKE_SKIP), int(self.max_iter), int(record_every), int(rec0))
         if code:
@@ -417,6 +420,16 @@ class ModalStepper:
 
     def step(self, extra_force=None) -> None:
         self.run(1, extra_force)
+
+    def step_pantographs(self, force_N: np.ndarray) -> None:
+        """:meth:`step` with an extra force on the pantographs' DOFs only (``force_N``: one entry
+        per pantograph DOF, in the system's order after the catenary's): what the environments
+        call, without a full-length vector to build and check."""
+        f = np.ascontiguousarray(force_N, dtype=float)
+        if f.shape != self._no_extra.shape:
+            raise ValueError(f"force_N must have shape {self._no_extra.shape} (one entry per pantograph DOF), "
+                             f"got {f.shape}")
+        self._run(1, f, self._no_records, 0, 0)
 
     # ------------------------------------------------------------------ reading the state
     def _modal_acceleration(self) -> np.ndarray:

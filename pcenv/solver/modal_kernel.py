@@ -16,8 +16,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from pcenv.solver import modal_contact as _contact
+from pcenv.solver import modal_ops as _ops
+from pcenv.solver.jit_cache import flush_if_changed
 from pcenv.solver.modal_contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal_ops import (FM, axpy, dot, dot3, dot4, newmark, predict, predict4, project, row_dots,
+from pcenv.solver.modal_ops import (FM, axpy, dot, dot3, dot4, newmark, predict, predict1, predict4, project, row_dots,
                                     row_axpy, row_dot, solve_in_place, update, update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
@@ -141,7 +144,11 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             if not live[b]:
                 continue
             k0, k1 = blk[b, 0], blk[b, 1]
-            if nc <= 2:
+            if nc == 1:
+                predict1(scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1], coef[4, k0:k1],
+                         coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1],
+                         q_pred[k0:k1], v_pred[k0:k1], phic[0, k0:k1], sm, gm)
+            elif nc == 2:
                 predict(nc, scheme, coef[0, k0:k1], coef[1, k0:k1], coef[2, k0:k1], coef[3, k0:k1],
                         coef[4, k0:k1], coef[5, k0:k1], coef[6, k0:k1], q[k0:k1], qd[k0:k1], qdd[k0:k1],
                         fnl_m[k0:k1], q_pred[k0:k1], v_pred[k0:k1], phic[0, k0:k1], phic[nc - 1, k0:k1], sm, gm)
@@ -427,8 +434,10 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                                      c0, c1, c2, c3, c4, c5)
             elif direct:
                 tot += update_direct4(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                      update_row(u_src[0], phic, phid, k0, k1), update_row(u_src[1], phic, phid, k0, k1),
-                                      update_row(u_src[2], phic, phid, k0, k1), update_row(u_src[3], phic, phid, k0, k1),
+                                      update_row(u_src[0], phic, phid, k0, k1),
+                                      update_row(u_src[1], phic, phid, k0, k1),
+                                      update_row(u_src[2], phic, phid, k0, k1),
+                                      update_row(u_src[3], phic, phid, k0, k1),
                                       u_w[0], u_w[1], u_w[2], u_w[3], q[k0:k1], qd[k0:k1],
                                       qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
             else:
@@ -533,3 +542,9 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
             r_iter[r] = iters
             n_rec += 1
     return 0, step0 + n_steps, n_rec
+
+
+# numba keys each cached function on its own file only: an edit to the passes or the geometry the
+# step compiles in must not leave the old machine code in use (pcenv/solver/jit_cache.py)
+flush_if_changed("modal_kernel", [run_steps] + [f for f in vars(_contact).values() if hasattr(f, "_cache")],
+                 [__file__, _ops.__file__, _contact.__file__])

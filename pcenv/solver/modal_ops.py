@@ -268,6 +268,27 @@ def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_p
 
 
 @njit(cache=True, fastmath=FM)
+def predict1(scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, sm, gm):
+    """:func:`predict` for one collector (a third of the sums, one row fewer to read)."""
+    s0, g00 = 0.0, 0.0
+    for k in range(q.size):
+        # the state is read into locals first: v_pred might alias it, which would make the compiler
+        # read it again after the store (with the four-collector sums this costs more than it saves)
+        x, v, f = q[k], qd[k], fnl[k]
+        if scheme == 0:
+            qp = C0[k] * x + C1[k] * v + C4[k] * qdd[k] + C2[k] * f
+        else:
+            v_pred[k] = C4[k] * x + C5[k] * v + C6[k] * f
+            qp = C0[k] * x + C1[k] * v + C2[k] * f
+        q_pred[k] = qp
+        a = ph0[k]
+        s0 += a * qp
+        g00 += a * a * C3[k]
+    sm[0] += s0
+    gm[0, 0] += g00
+
+
+@njit(cache=True, fastmath=FM)
 def predict4(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, ph2, ph3, sm, gm):
     """:func:`predict` for three or four collectors (two pantographs of two strips; ph3 = ph2
     when three)."""

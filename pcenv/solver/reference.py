@@ -151,6 +151,13 @@ class ReferenceStepper:
     def t_s(self) -> float:
         return self.step_index * self.dt_s
 
+    def step_pantographs(self, force_N: np.ndarray) -> None:
+        """:meth:`step` with an extra force on the pantographs' DOFs only (``force_N``: one entry
+        per pantograph DOF, in the system's order after the catenary's)."""
+        f = np.zeros(self.n)
+        f[self.system.catenary.n_dof:] = force_N
+        self.step(f)
+
     def step(self, extra_force: np.ndarray | None = None) -> None:
         sy, n, nd, nc = self.system, self.n, self.nd, self.nc
         c0, c1, c2, c3, c4, c5 = self._c

@@ -74,3 +74,28 @@ def test_delay_must_be_whole_steps():
         Actuator(ActuatorParams(delay_s=0.0025), 0.001)
     with pytest.raises(ValueError, match="unknown key"):
         ActuatorParams.from_any({"lag": 0.01})
+
+
+def test_several_actuators_follow_the_array_form_to_the_bit():
+    """Three actuators with delay, lag, rate limit and saturation: each step equals the model
+    written with array operations (delay line, lag, rate clip, saturation)."""
+    p = ActuatorParams(max_force_N=120.0, lag_s=0.004, delay_s=0.003, rate_limit_N_s=20000.0)
+    act = Actuator(p, DT, 3)
+    k = 1.0 - math.exp(-DT / p.lag_s)
+    dmax = p.rate_limit_N_s * DT
+    line, force = np.zeros((3, 3)), np.zeros(3)
+    rng = np.random.default_rng(0)
+    peak = 0.0
+    for i in range(200):
+        cmd = rng.uniform(-200.0, 200.0, 3)
+        c = np.minimum(np.maximum(cmd, -p.max_force_N), p.max_force_N)
+        delayed = line[i % 3].copy()
+        line[i % 3] = c
+        change = np.minimum(np.maximum(k * (delayed - force), -dmax), dmax)
+        force = np.minimum(np.maximum(force + change, -p.max_force_N), p.max_force_N)
+        out = act.step(cmd)
+        assert np.array_equal(out, force)
+        peak = max(peak, float(np.abs(force).max()))
+    assert peak > 50.0  # the commands came through
+    out[0] = 1e9  # a copy: the actuator's state is not the caller's
+    assert act.force_N[0] != 1e9

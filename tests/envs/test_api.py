@@ -202,3 +202,29 @@ def test_render_rgb_array_and_human():
         assert human.render() is None
     assert [str(w.message) for w in caught] == []
     human.close()
+
+
+def test_a_stepper_that_changes_step_keeps_every_step():
+    """The environments call ``step_pantographs`` only where the class that defines ``step`` last
+    defines it too: a subclass or a delegating wrapper that changes ``step`` is not bypassed."""
+    from pcenv.envs.pantograph_env import _pantograph_step
+    from pcenv.solver.modal import ModalStepper
+
+    class Sub(ModalStepper):
+        def step(self, extra_force=None):  # pragma: no cover - never called here
+            raise AssertionError
+
+    class Wrapper:
+        def __init__(self, inner):
+            self.inner = inner
+
+        def __getattr__(self, name):
+            return getattr(self.inner, name)
+
+        def step(self, extra_force=None):  # pragma: no cover
+            raise AssertionError
+
+    plain = ModalStepper.__new__(ModalStepper)
+    assert _pantograph_step(plain).__func__ is ModalStepper.step_pantographs
+    assert _pantograph_step(Sub.__new__(Sub)) is None
+    assert _pantograph_step(Wrapper(plain)) is None

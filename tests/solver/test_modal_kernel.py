@@ -137,3 +137,28 @@ def test_droppers_in_the_wake_skip_few_checks(monkeypatch):
     lam, _, st = _force_and_slack_outside(system, s.solver.dt_s, s.solver.dropper_window_m)
     assert st.missed_slack > 0
     assert np.abs(lam - every).max() > 0.01
+
+
+@pytest.mark.parametrize("kind", ["modal", "reference"])
+def test_a_step_with_pantograph_forces_alone_equals_the_step_with_the_full_vector(kind):
+    """``step_pantographs`` (what the environments call) is ``step`` with the catenary's part of
+    the extra force zero, to the bit; a vector of the wrong length is refused by name."""
+    from pcenv.solver.reference import ReferenceStepper
+
+    s = load_scenario("en50318", ["catenary.mesh.element_length_m=0.5", "speed_kmh=300"])
+    sy = build_system(s)
+    make = (lambda: ModalStepper(sy, s.solver.dt_s)) if kind == "modal" else (lambda: ReferenceStepper(sy, 0.001))
+    a, b = make(), make()
+    n_cat = sy.catenary.n_dof
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        f_p = rng.uniform(-30.0, 30.0, sy.n_dof - n_cat)
+        full = np.zeros(sy.n_dof)
+        full[n_cat:] = f_p
+        a.step(full)
+        b.step_pantographs(f_p)
+    assert np.array_equal(a.lam_c, b.lam_c) and a.lam_c[0] > 0.0
+    assert np.array_equal(np.asarray(a.u)[n_cat:], np.asarray(b.u)[n_cat:])
+    if kind == "modal":
+        with pytest.raises(ValueError, match=r"force_N must have shape"):
+            b.step_pantographs(np.zeros(sy.n_dof))
