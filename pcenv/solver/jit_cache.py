@@ -20,6 +20,9 @@ def flush_if_changed(name: str, dispatchers, files) -> bool:
     called) if the SHA-256 of ``files`` changed since the stamp ``<name>.parts.sha256``; returns
     whether it flushed. A cache folder that cannot be written is left alone (numba then compiles
     in memory)."""
+    dispatchers = [d for d in dispatchers if getattr(d, "_cache", None) is not None]  # (NUMBA_DISABLE_JIT: none)
+    if not dispatchers:
+        return False
     digest = hashlib.sha256(b"".join(Path(f).read_bytes() for f in files)).hexdigest()
     flushed = False
     for folder in sorted({Path(d._cache._cache_path) for d in dispatchers}):

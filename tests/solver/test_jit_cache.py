@@ -51,3 +51,16 @@ def test_the_kernel_stamps_the_files_it_compiles_in():
     files = [modal_kernel.__file__, modal_ops.__file__, modal_contact.__file__]
     digest = hashlib.sha256(b"".join(open(f, "rb").read() for f in files)).hexdigest()
     assert open(stamp).read() == digest
+
+
+def test_functions_without_a_disk_cache_are_left_alone(tmp_path):
+    """Under NUMBA_DISABLE_JIT the kernel's functions are plain Python: nothing to flush, no stamp."""
+    from pcenv.solver.jit_cache import flush_if_changed
+
+    (tmp_path / "part.py").write_text("x = 1\n")
+
+    def plain():
+        return 1
+
+    assert flush_if_changed("plain", [plain], [tmp_path / "part.py"]) is False
+    assert not list(tmp_path.glob("*.sha256"))
