@@ -136,12 +136,16 @@ class _Pan:
 
 def _pantograph_step(stepper):
     """The stepper's ``step_pantographs`` (a step with forces on the pantographs' DOFs alone, which
-    spares a full-length force vector), or None where the class that defines ``step`` last does not
-    define it too: a subclass or wrapper that changes ``step`` keeps every step going through it."""
+    spares a full-length force vector), or None where something may have changed what a step does:
+    a subclass or wrapper that redefines ``step`` (or ``run``/``_run``, which the solvers' ``step``
+    goes through) above the class that defines ``step_pantographs``, or a ``step`` set on the
+    instance. Then every step keeps going through ``step``."""
+    if "step" in getattr(stepper, "__dict__", {}):
+        return None
     for klass in type(stepper).__mro__:
         if "step_pantographs" in klass.__dict__:
             return stepper.step_pantographs
-        if "step" in klass.__dict__:
+        if any(name in klass.__dict__ for name in ("step", "run", "_run")):
             return None
     return None
 

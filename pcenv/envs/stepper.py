@@ -8,7 +8,8 @@ contact, the contact force's direction) of
 :class:`pcenv.solver.reference.ReferenceStepper`, and raise :class:`pcenv.errors.SimulationError`
 when a step fails. Factories must be module-level functions so that environments pickle. A stepper
 may also offer ``step_pantographs(force_N)``, the step with an extra force on the pantographs' DOFs
-only (as both solvers do): the environments then call it instead of ``step``.
+only (as both solvers do): the environments then call it instead of ``step``, unless a subclass
+or wrapper redefines ``step`` (or ``run``/``_run``) above it.
 """
 
 from __future__ import annotations

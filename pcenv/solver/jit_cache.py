@@ -6,6 +6,11 @@ compiles in the passes of ``modal_ops`` and the geometry of ``modal_contact``; a
 of those alone, a cached kernel would go on running the old machine code. ``flush_if_changed``
 empties the caches of the given functions whenever a hash of the given files differs from the one
 stamped beside the cache at the last flush.
+
+Not covered: a process that imported the old files and compiles only after a newer process has
+flushed and stamped would save old code under the new stamp (numba's own key, the kernel file's
+time stamp, is unchanged where only a compiled-in file changed). Processes started after an edit
+are safe.
 """
 
 from __future__ import annotations
@@ -20,7 +25,8 @@ def flush_if_changed(name: str, dispatchers, files) -> bool:
     called) if the SHA-256 of ``files`` changed since the stamp ``<name>.parts.sha256``; returns
     whether it flushed. A cache folder that cannot be written is left alone (numba then compiles
     in memory)."""
-    dispatchers = [d for d in dispatchers if getattr(d, "_cache", None) is not None]  # (NUMBA_DISABLE_JIT: none)
+    # only functions with a disk cache (none under NUMBA_DISABLE_JIT; numba's NullCache without cache=True)
+    dispatchers = [d for d in dispatchers if hasattr(getattr(d, "_cache", None), "_cache_path")]
     if not dispatchers:
         return False
     digest = hashlib.sha256(b"".join(Path(f).read_bytes() for f in files)).hexdigest()

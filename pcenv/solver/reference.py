@@ -154,8 +154,13 @@ class ReferenceStepper:
     def step_pantographs(self, force_N: np.ndarray) -> None:
         """:meth:`step` with an extra force on the pantographs' DOFs only (``force_N``: one entry
         per pantograph DOF, in the system's order after the catenary's)."""
+        n_cat = self.system.catenary.n_dof
+        f_p = np.asarray(force_N, dtype=float)
+        if f_p.shape != (self.n - n_cat,):
+            raise ValueError(f"force_N must have shape ({self.n - n_cat},) (one entry per pantograph DOF), "
+                             f"got {f_p.shape}")
         f = np.zeros(self.n)
-        f[self.system.catenary.n_dof:] = force_N
+        f[n_cat:] = f_p
         self.step(f)
 
     def step(self, extra_force: np.ndarray | None = None) -> None:

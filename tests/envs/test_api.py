@@ -224,7 +224,46 @@ def test_a_stepper_that_changes_step_keeps_every_step():
         def step(self, extra_force=None):  # pragma: no cover
             raise AssertionError
 
+    class SubRun(ModalStepper):
+        def run(self, *args, **kwargs):  # pragma: no cover
+            raise AssertionError
+
     plain = ModalStepper.__new__(ModalStepper)
     assert _pantograph_step(plain).__func__ is ModalStepper.step_pantographs
     assert _pantograph_step(Sub.__new__(Sub)) is None
+    assert _pantograph_step(SubRun.__new__(SubRun)) is None  # ModalStepper.step goes through run
     assert _pantograph_step(Wrapper(plain)) is None
+    patched = ModalStepper.__new__(ModalStepper)
+    patched.step = lambda extra_force=None: None  # e.g. mock.patch.object
+    assert _pantograph_step(patched) is None
+
+
+def test_the_pantograph_force_path_gives_the_full_vector_path_to_the_bit():
+    """Two pantographs: the environment stepping through ``step_pantographs`` and through ``step``
+    with the full force vector (a subclass that redefines ``step`` as itself) give the same
+    observations, rewards and contact forces."""
+    from pcenv.envs import DoublePantographEnv
+    from pcenv.envs.stepper import modal_stepper
+    from pcenv.solver.modal import ModalStepper
+
+    class FullVector(ModalStepper):
+        def step(self, extra_force=None):
+            assert extra_force is not None and extra_force.shape == (self.system.n_dof,)
+            super().step(extra_force)
+
+    def full_vector(system, dt_s, alpha):
+        return FullVector(system, dt_s, alpha)
+
+    out = []
+    for factory in (modal_stepper, full_vector):
+        env = DoublePantographEnv(**QUICK["pcenv/DoublePantograph-v0"], stepper_factory=factory)
+        obs, _ = env.reset(seed=0)
+        rng = np.random.default_rng(2)
+        rows = [obs]
+        for _ in range(15):
+            obs, r, _, _, info = env.step(rng.uniform(-1.0, 1.0, 2))
+            rows.append(np.concatenate([obs, [r], info["contact_force_N"].ravel()]))
+        out.append(rows)
+    for a, b in zip(*out):
+        assert np.array_equal(a, b)
+    assert np.abs(out[0][-1][-4:]).max() > 10.0  # contact forces came through

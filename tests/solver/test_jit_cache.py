@@ -54,13 +54,17 @@ def test_the_kernel_stamps_the_files_it_compiles_in():
 
 
 def test_functions_without_a_disk_cache_are_left_alone(tmp_path):
-    """Under NUMBA_DISABLE_JIT the kernel's functions are plain Python: nothing to flush, no stamp."""
+    """Under NUMBA_DISABLE_JIT the kernel's functions are plain Python, and a function compiled
+    without cache=True keeps nothing on disk: nothing to flush, no stamp, no error."""
     from pcenv.solver.jit_cache import flush_if_changed
 
     (tmp_path / "part.py").write_text("x = 1\n")
 
+    from numba import njit
+
     def plain():
         return 1
 
-    assert flush_if_changed("plain", [plain], [tmp_path / "part.py"]) is False
+    uncached = njit(plain)  # numba gives it a cache object that keeps nothing on disk
+    assert flush_if_changed("plain", [plain, uncached], [tmp_path / "part.py"]) is False
     assert not list(tmp_path.glob("*.sha256"))

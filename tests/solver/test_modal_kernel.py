@@ -159,6 +159,6 @@ def test_a_step_with_pantograph_forces_alone_equals_the_step_with_the_full_vecto
         b.step_pantographs(f_p)
     assert np.array_equal(a.lam_c, b.lam_c) and a.lam_c[0] > 0.0
     assert np.array_equal(np.asarray(a.u)[n_cat:], np.asarray(b.u)[n_cat:])
-    if kind == "modal":
+    for bad in (np.zeros(sy.n_dof), np.zeros(1)):
         with pytest.raises(ValueError, match=r"force_N must have shape"):
-            b.step_pantographs(np.zeros(sy.n_dof))
+            b.step_pantographs(bad)
