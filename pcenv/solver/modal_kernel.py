@@ -65,6 +65,13 @@ def check_schedule(margin, sd, rate_last, steps_since, k, dt, check_every, n_max
 
 
 @njit(cache=True, fastmath=FM, inline="always")
+def watched(d, act_d, drop_x, xmin, xmax, window, ahead):
+    """Dropper d is watched in this step: slack, or within the window from ``window`` behind the
+    last collector (at xmin) to ``ahead`` in front of the first (at xmax)."""
+    return act_d[d] or (drop_x[d] >= xmin - window and drop_x[d] <= xmax + ahead)
+
+
+@njit(cache=True, fastmath=FM, inline="always")
 def update_row(src, phic, phid, k0, k1):
     """Modes k0:k1 of an interface's modal row: collector ``src``'s contact vector, or (from the
     number of collectors on) dropper ``src - nc``'s elongation."""
@@ -209,14 +216,13 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
         # rate too): their elongations in the predicted state
         n_l = 0
         for d in range(nd):
-            if act_d[d] or (drop_x[d] >= xmin - drop_window and drop_x[d] <= xmax + drop_ahead):
+            if watched(d, act_d, drop_x, xmin, xmax, drop_window, drop_ahead):
                 look[n_l] = d
                 n_l += 1
         n_w = n_l
         if check_every > 0:
             for d in range(nd):
-                if next_d[d] <= step and not (act_d[d] or (drop_x[d] >= xmin - drop_window
-                                                           and drop_x[d] <= xmax + drop_ahead)):
+                if next_d[d] <= step and not watched(d, act_d, drop_x, xmin, xmax, drop_window, drop_ahead):
                     look[n_l] = d
                     n_l += 1
         row_dots(phid, look, 0, n_w, phid_m0, phid_m1, q_pred, vel, False, look_s, look_sd)

@@ -246,7 +246,7 @@ def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_p
     """Predictor of a range of modes (1-D views of the coefficient rows and the state), fused
     with what the interfaces need from it: adds phic_j . q_pred to sm[j] and
     sum phic_i phic_j gain to gm[i, j] for one or two collectors (ph1 = ph0 when one; nothing
-    is added for more, where the caller sums)."""
+    is added for more, where the caller sums; the kernel takes :func:`predict1` for one)."""
     s0, s1, g00, g01, g11 = 0.0, 0.0, 0.0, 0.0, 0.0
     for k in range(q.size):
         qp = _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred)
