@@ -15,15 +15,9 @@ STAT_ROWS = [("mean_N", "mean (N)"), ("std_N", "standard deviation (N)"), ("stat
 
 
 def _ensure_out_dir(path: str) -> Path:
-    out = Path(path)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / ".pcenv-write-test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as exc:
-        raise ConfigError("--out", path, f"is not a writable folder ({exc.strerror})") from None
-    return out
+    from pcenv.io import ensure_writable_dir
+
+    return ensure_writable_dir(path)
 
 
 def format_summary(summary: dict) -> str:
@@ -232,6 +226,20 @@ def cmd_reproduce(args) -> int:
     return 1 if outcome.failures else 0
 
 
+def cmd_train(args) -> int:
+    """Train PPO, SAC or TD3 from agents/hyperparams (torch and stable-baselines3 load here only)."""
+    import shlex
+
+    try:
+        from agents.train import train
+    except ImportError as exc:
+        raise PcenvError(f"pcenv train needs the rl extra (pip install -e '.[rl]'): {exc}") from None
+    command = shlex.join(["pcenv", *sys.argv[1:]]) if Path(sys.argv[0]).name in ("pcenv", "cli.py") else None
+    train(args.algo, args.env, seed=args.seed, overrides=args.set, out_dir=args.out, resume=args.resume,
+          n_timesteps=args.n_timesteps, quiet=args.quiet, hyperparams_file=args.hyperparams, command=command)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pcenv", description="Pantograph-catenary dynamics and RL environments")
     p.add_argument("--debug", action="store_true", help="show full tracebacks")
@@ -307,6 +315,24 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--format", choices=["npz", "csv"], default="npz", help="time-series format of the case files")
     sp.add_argument("--quiet", action="store_true", help="no progress bar or log")
     sp.set_defaults(func=cmd_reproduce)
+
+    sp = sub.add_parser("train", help="train PPO, SAC or TD3 on an environment (agents/hyperparams, docs/agents.md)")
+    sp.add_argument("--algo", choices=["ppo", "sac", "td3"], help="algorithm (required unless --resume)")
+    sp.add_argument("--env", help="Gymnasium id, e.g. pcenv/Pantograph-v0 (required unless --resume)")
+    sp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    sp.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a hyperparameter by dotted key, e.g. --set env_kwargs.speed_kmh=300 (repeatable)")
+    sp.add_argument("--out", help="run folder (default runs/train/<algo>-<env>-seed<N>-<timestamp>)")
+    sp.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT",
+                    help="continue a run from its latest checkpoint (or the one named), in its folder")
+    sp.add_argument("--n-timesteps", type=int, default=None, help="total environment steps (replaces n_timesteps)")
+    sp.add_argument("--hyperparams", metavar="FILE", help="YAML file instead of agents/hyperparams/<algo>.yml")
+    sp.add_argument("--quiet", action="store_true", help="no progress bar or log")
+    sp.set_defaults(func=cmd_train)
+
+    from pcenv.evaluation.commands import add_parsers as add_evaluation_parsers
+
+    add_evaluation_parsers(sub)
     return p
 
 

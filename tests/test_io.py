@@ -65,3 +65,16 @@ def test_sigterm_leaves_previous_complete_files(tmp_path, delay_s):
             else:
                 assert text.endswith("\n") and len(text.splitlines()) > 100
     assert proc.returncode != 0 or after != before
+
+
+def test_atomic_writes_get_the_mode_of_an_ordinary_file(tmp_path):
+    import os
+
+    from pcenv.io import atomic_write_text
+
+    mask = os.umask(0o022)
+    try:
+        path = atomic_write_text(tmp_path / "r.json", "{}")
+    finally:
+        os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o644  # not mkstemp's 0600

@@ -14,6 +14,7 @@ ARGUMENTS = {
     "speed_kmh": "train speed (km/h), or a (lo, hi) range sampled uniformly per episode",
     "n_pantographs": "pantographs on the train (one action each)",
     "spacing_m": "distance between neighbouring pantographs (m)",
+    "n_spans": "spans of the line; None: the catenary's own (an override `catenary.n_spans=...` still wins)",
     "start_m": "leading pantograph's position at t = 0 (m); None: per line (see docs/environments.md)",
     "section_m": "(start, end) evaluation section every pantograph covers (m); None: per line",
     "control_dt_s": "control period (s), a whole multiple of dt_s",
@@ -21,7 +22,11 @@ ARGUMENTS = {
     "element_length_m": "catenary element length (m)",
     "hht_alpha": "HHT-alpha numerical damping, in [-1/3, 0]",
     "defects": "contact-wire height defects: dicts {height_error_m, span, dropper} or {height_error_m, "
-               "position_m, length_m} (scenario `irregularity.defects`)",
+               "position_m, length_m} (scenario `irregularity.defects`), fixed for every episode",
+    "surface_irregularity": "None, or a dict of random running-surface irregularities drawn anew every episode "
+                            "(see docs/environments.md): profile_rms_m, profile_wavelength_m=(1.0, 50.0), "
+                            "profile_exponent=2.0, n_bumps, bump_height_m, bump_length_m=1.0, "
+                            "bump_sign='random'; each a number or a (lo, hi) range (not the band)",
     "uplift_scale": "factor on the static plus aerodynamic uplift, or a (lo, hi) range sampled per episode",
     "tension_scale": "factor on the contact-wire tension, or a (lo, hi) range sampled per episode (each new "
                      "value builds a catenary: about 0.5 s on en50318, 1 s on seed)",
@@ -53,12 +58,14 @@ DESCRIPTIONS = {
         "One pantograph runs under the seed paper's 3D stitched catenary (10 x 50 m spans, stagger "
         "+/-300 mm) at 350 km/h. An actuator adds a vertical force to the pantograph; the goal is a "
         "contact force close to the EN 50367 target with little variation and no contact loss. The "
-        "default pantograph is the rigid two-strip pan-head; `pantograph_model='hybrid'` gives the "
-        "flexible strips, which become the default in a later version."),
+        "default pantograph is the flexible two-strip pan-head (`hybrid`); `pantograph_model='rigid'` "
+        "gives rigid strips, `'lumped'` the DSA380 3-mass model."),
     "pcenv/DoublePantograph-v0": (
-        "Two pantographs 200 m apart on the seed catenary at 350 km/h, one action each. The trailing "
-        "pantograph meets the wave the leading one leaves in the wire. The 500 m line leaves a short "
-        "common evaluation section (240-295 m); lengthen it with overrides=['catenary.n_spans=20']."),
+        "Two pantographs 200 m apart on the seed catenary lengthened to 17 spans (850 m) at 350 km/h, "
+        "one action each. The trailing pantograph meets the wave the leading one leaves in the wire. "
+        "Both are judged on the six spans 300-600 m (the seed paper's Fig. 16 study, "
+        "configs/scenarios/seed-double.yaml); `n_spans=10` gives the paper's 500 m line and its one-span "
+        "section 240-295 m."),
     "pcenv/PantographLite-v0": (
         "The EN 50318 reference case for quick experiments: the planar 10 x 60 m catenary with the "
         "2-mass reference pantograph at 250 km/h."),
@@ -113,8 +120,10 @@ sum to the reward.
 
 The static equilibrium of catenary and pantograph(s) at t = 0, the leading pantograph at
 `start_m`, actuator force zero. Per episode, speed, uplift scale and tension scale are drawn
-from their ranges with the env's `np_random` (fixed values draw nothing); `reset(options=...)`
-may set `speed_kmh`, `uplift_scale`, `tension_scale` directly.
+from their ranges with the env's `np_random` (fixed values draw nothing), then, with
+`surface_irregularity`, the seed of the episode's running-surface irregularity (a random profile
+and bumps; `info["irregularity_seed"]`); `reset(options=...)` may set `speed_kmh`, `uplift_scale`,
+`tension_scale` and `irregularity_seed` directly.
 
 ## Episode End
 
@@ -133,10 +142,26 @@ last good state.
 
 - v0: initial version (default pantograph `hybrid`, `rigid` and `lumped` as options; the modal
   solver by default since it landed, the reference one through `stepper_factory`).
+- v0, later: `surface_irregularity` (random running surface per episode) and `n_spans`;
+  DoublePantograph-v0 runs on 17 spans (section 300-600 m) instead of 10 (240-295 m): its
+  episodes and figures differ from before (`n_spans=10` gives the old line and layout).
 """
 
 SECTIONS = ("Description", "Action Space", "Observation Space", "Rewards", "Starting State", "Episode End",
             "Arguments", "Version History")
+
+
+def argument_table(*classes) -> str:
+    """The argument table of docs/environments.md: one row per argument, one default column per
+    class (classes[0] holds every argument)."""
+    sig = inspect.signature(classes[0].__init__)
+    defaults = {k: p.default for k, p in sig.parameters.items() if k != "self"}
+    head = "| argument | " + " | ".join(c._TITLE.split("/")[1] for c in classes) + " | meaning |"
+    rows = [head, "|" + "---|" * (len(classes) + 2)]
+    for k in defaults:
+        vals = [repr({**defaults, **c._DEFAULTS}[k]) for c in classes]
+        rows.append(f"| `{k}` | " + " | ".join(f"`{v}`" for v in vals) + f" | {ARGUMENTS[k]} |")
+    return "\n".join(rows)
 
 
 def document(*classes) -> None:

@@ -32,20 +32,24 @@ from pcenv.envs.observation import (
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
 from pcenv.envs.reward import reward_weights as _reward_weights
 from pcenv.envs.stepper import modal_stepper, reference_stepper
+from pcenv.envs.surface import SEED_MAX, draw_surface, episode_profile, parse_surface
 from pcenv.envs.systems import build_env_system
 from pcenv.errors import SimulationError
 from pcenv.metrics import force_statistics
 from pcenv.pantograph import Pantograph, build_pantograph
 
 PANTOGRAPH_MODELS = ("lumped", "rigid", "hybrid")
-RESET_OPTIONS = ("speed_kmh", "uplift_scale", "tension_scale")
+RESET_OPTIONS = ("speed_kmh", "uplift_scale", "tension_scale", "irregularity_seed")
 # Overrides the environment sets itself (they have their own arguments).
 _OWN_KEYS = {"speed_kmh": "speed_kmh", "end_m": "section_m", "pantograph_offsets_m": "n_pantographs and spacing_m"}
-# Start and section of the bundled single-pantograph scenarios: name -> (n_spans, span_m, start_m, section_m).
+# Start and section of the bundled scenarios and studies:
+# (name, n_spans, span_m, pantograph offsets) -> (start_m, section_m).
 _LAYOUTS = {
-    "seed": (10, 50.0, 25.0, (100.0, 400.0)),
-    "cn350": (10, 50.0, 25.0, (100.0, 400.0)),
-    "en50318": (10, 60.0, 30.0, (240.0, 360.0)),
+    ("seed", 10, 50.0, (0.0,)): (25.0, (100.0, 400.0)),
+    ("cn350", 10, 50.0, (0.0,)): (25.0, (100.0, 400.0)),
+    ("en50318", 10, 60.0, (0.0,)): (30.0, (240.0, 360.0)),
+    # configs/scenarios/seed-double.yaml (the seed paper's Fig. 16): six spans for both pantographs
+    ("seed", 17, 50.0, (0.0, 200.0)): (225.0, (300.0, 600.0)),
 }
 
 
@@ -105,9 +109,9 @@ def _pantograph_config(model: str, catenary) -> str:
 def _default_layout(name, cat: CatenaryParams, offsets: tuple[float, ...]) -> tuple[float, tuple[float, float]]:
     """Start and evaluation section that every pantograph covers, clear of the line ends."""
     last, span, length = offsets[-1], cat.span_length_m, cat.length_m
-    known = _LAYOUTS.get(name) if isinstance(name, str) else None
-    if known and len(offsets) == 1 and (cat.n_spans, cat.span_length_m) == known[:2]:
-        return known[2], known[3]
+    known = _LAYOUTS.get((name, cat.n_spans, cat.span_length_m, tuple(offsets))) if isinstance(name, str) else None
+    if known:
+        return known
     start = last + 0.5 * span
     x0, x1 = start + 1.5 * span, length - last - 2.0 * span
     if x1 - x0 >= span:
@@ -157,6 +161,7 @@ class _Entry:
     system: object
     stepper: object
     uplift_scale: float
+    surface: object = None  # the IrregularityParams whose running surface the system holds
     pans: list[_Pan] = field(default_factory=list)
     mass: np.ndarray | None = None  # collector masses, all pantographs
     flat: bool = True  # every contact normal is vertical (lumped, rigid): F_vertical = lam_c
@@ -184,6 +189,7 @@ class _Episode:
     prev_action: np.ndarray | None = None
     command_N: np.ndarray | None = None
     reward_zi: np.ndarray | None = None  # state of the reward's low-pass, per pantograph
+    irregularity: object = None  # IrregularityParams of the episode
 
 
 class PantographEnv(gym.Env):
@@ -194,8 +200,9 @@ class PantographEnv(gym.Env):
     _TITLE = "pcenv/Pantograph-v0"
 
     def __init__(self, catenary="seed", pantograph_model="hybrid", speed_kmh=350.0, n_pantographs=1,
-                 spacing_m=200.0, start_m=None, section_m=None, control_dt_s=0.002, dt_s=0.001,
-                 element_length_m=0.5, hht_alpha=-0.05, defects=(), uplift_scale=1.0, tension_scale=1.0,
+                 spacing_m=200.0, n_spans=None, start_m=None, section_m=None, control_dt_s=0.002, dt_s=0.001,
+                 element_length_m=0.5, hht_alpha=-0.05, defects=(), surface_irregularity=None,
+                 uplift_scale=1.0, tension_scale=1.0,
                  tension_scale_levels=None, sensor_noise_std=None, sensor_noise_scale=1.0,
                  sensor_cutoff_hz=None, history_len=5, action_history_len=3, actuator=None,
                  reward_weights=None, target_force_N=None, reward_cutoff_hz=None, observation="measured",
@@ -211,6 +218,8 @@ class PantographEnv(gym.Env):
         self.n_pantographs = _integer("n_pantographs", n_pantographs, 1)
         self.spacing_m = _number("spacing_m", spacing_m, "must be a distance > 0 m", 0.0)
         offsets = tuple(i * self.spacing_m for i in range(self.n_pantographs))
+        if n_spans is not None:
+            n_spans = _integer("n_spans", n_spans, 1)
         self.speed_range_kmh = _range("speed_kmh", speed_kmh, "km/h")
         self.uplift_scale_range = _range("uplift_scale", uplift_scale, "")
         self.tension_scale_range = _range("tension_scale", tension_scale, "")
@@ -263,6 +272,8 @@ class PantographEnv(gym.Env):
         if not isinstance(cat_ref.get("mesh", {}), dict):
             raise _bad("catenary.mesh", cat_ref["mesh"], "must be a mapping of MeshParams fields")
         cat_ref.setdefault("mesh", {})["element_length_m"] = element_length_m
+        if n_spans is not None:
+            cat_ref["n_spans"] = n_spans  # before the overrides: "catenary.n_spans=..." there wins
         data = {
             "name": f"env-{catenary if isinstance(catenary, str) else 'custom'}-{pantograph_model}",
             "catenary": cat_ref, "pantograph": pan_cfg, "speed_kmh": self.speed_range_kmh[1],
@@ -289,6 +300,7 @@ class PantographEnv(gym.Env):
             data["end_m"] = cat.length_m  # the loader reports the bad section_m
         self.scenario: ScenarioParams = from_dict(ScenarioParams, data)
         s = self.scenario
+        self.n_spans = s.catenary.n_spans
         self.dt_s = s.solver.dt_s
         self.hht_alpha = s.solver.hht_alpha
         self.section_m = tuple(s.section_m)
@@ -311,6 +323,12 @@ class PantographEnv(gym.Env):
                 self._check_episode(v, self.uplift_scale_range[0], t, "speed_kmh")
         if self.tension_scale_range[0] != 1.0:
             self._scenario_at(self.tension_scale_range[0], "tension_scale")
+        self._surface = parse_surface(surface_irregularity, self.section_m, self._line_m)
+        if self._surface is not None and self._surface.has_profile and s.irregularity.random_profile is not None:
+            raise _bad("surface_irregularity", surface_irregularity,
+                       "sets a random profile (profile_rms_m > 0) but the scenario has one already "
+                       "(irregularity.random_profile, from overrides); give one of them")
+        self.surface_irregularity = copy.deepcopy(surface_irregularity)
 
         # ---- spaces
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_pantographs,), np.float32)
@@ -349,6 +367,18 @@ class PantographEnv(gym.Env):
         """Control steps of an episode at this speed (the last pantograph leaves the section)."""
         dist = self.section_m[1] + self.offsets_m[-1] - self.start_m
         return int(math.ceil(dist / (speed_kmh / 3.6 * self.control_dt_s) - 1e-9))
+
+    @property
+    def episode_irregularity(self):
+        """The :class:`~pcenv.config.schema.IrregularityParams` of the current (or just finished)
+        episode: the scenario's, plus what ``surface_irregularity`` drew for it.
+        ``dataclasses.replace(env.scenario, irregularity=env.episode_irregularity)`` is the
+        scenario ``pcenv.simulate`` runs the same episode of (with action 0)."""
+        self._resume()
+        ep = self._ep
+        if ep is None or isinstance(ep, _Finished):
+            raise RuntimeError("call reset() before episode_irregularity")
+        return ep.irregularity
 
     def episode_record(self) -> dict:
         """Solver-rate record of the current (or just finished) episode, copies: ``t_s`` (n,),
@@ -433,17 +463,28 @@ class PantographEnv(gym.Env):
         for key, value in options.items():
             if key not in RESET_OPTIONS:
                 raise _bad(f"options[{key!r}]", value, f"unknown option; allowed are {list(RESET_OPTIONS)}")
+            if key == "irregularity_seed":
+                if self._surface is None:
+                    raise _bad("options['irregularity_seed']", value,
+                               "needs surface_irregularity (the environment draws no irregularity without it)")
+                if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
+                        or not 0 <= value <= SEED_MAX:
+                    raise _bad("options['irregularity_seed']", value, "must be an integer in [0, 2**63 - 1]")
+                out[key] = int(value)
+                continue
             out[key] = _number(f"options[{key!r}]", value, "must be a finite number > 0", 0.0)
         return out
 
     # ------------------------------------------------------------------ systems
-    def _entry(self, tension: float, uplift: float, speed: float) -> _Entry:
+    def _entry(self, tension: float, uplift: float, speed: float, surface=None) -> _Entry:
+        """The cached system of this tension, at this uplift and speed, its stepper reset; with
+        ``surface`` (IrregularityParams) its running surface is that one's."""
         key = float(tension)
         entry = self._systems.get(key)
         if entry is None:
             sc = self._scenario_at(tension)
-            system = build_env_system(sc, speed, uplift)
-            entry = _Entry(system, self.stepper_factory(system, self.dt_s, self.hht_alpha), uplift)
+            system = build_env_system(sc, speed, uplift, surface)
+            entry = _Entry(system, self.stepper_factory(system, self.dt_s, self.hht_alpha), uplift, surface)
             entry.pans = self._pans(system)
             entry.mass = np.concatenate([p.mass for p in entry.pans])
             entry.flat = all(type(pg).contact_geometry is Pantograph.contact_geometry for pg in system.pantographs)
@@ -452,13 +493,24 @@ class PantographEnv(gym.Env):
                 self._systems.popitem(last=False)
             return entry
         self._systems.move_to_end(key)
+        fresh = False  # the stepper was just reset at the system's speed
+        if surface is not None and surface != entry.surface:
+            setter = getattr(entry.stepper, "set_surface_profile", None)
+            if setter is None:
+                raise ValueError(f"surface_irregularity: the stepper {type(entry.stepper).__name__} of stepper_factory "
+                                 "has no set_surface_profile(profile), which a new irregularity per episode needs")
+            setter(episode_profile(surface, self._line_m))  # (it resets the stepper)
+            entry.surface = surface
+            fresh = True
         if uplift != entry.uplift_scale:
             for pg in entry.system.pantographs:
                 pg.uplift_scale = uplift
             # a speed change re-solves the static state (with the new uplift); no refactorisation
             entry.stepper.reset(float(np.nextafter(speed, 0.0)))
             entry.uplift_scale = uplift
-        entry.stepper.reset(speed)
+            fresh = False
+        if not (fresh and speed == entry.system.speed_kmh):
+            entry.stepper.reset(speed)
         return entry
 
     def _pans(self, system) -> list[_Pan]:
@@ -514,17 +566,24 @@ class PantographEnv(gym.Env):
         if self.tension_scale_levels is not None and self.tension_scale_range[1] > self.tension_scale_range[0]:
             levels = np.linspace(*self.tension_scale_range, self.tension_scale_levels)
             t = float(levels[int(np.argmin(np.abs(levels - t)))])
+        irr_seed = surface = drawn = None
+        if self._surface is not None:  # drawn after the others: without it the stream is as before
+            irr_seed = int(self.np_random.integers(0, SEED_MAX, endpoint=True))
         v = opts.get("speed_kmh", v)
         up = opts.get("uplift_scale", up)
         t = opts.get("tension_scale", t)
+        irr_seed = opts.get("irregularity_seed", irr_seed)
         if opts:
             name = "options['speed_kmh']" if "speed_kmh" in opts else "options"
             self._check_episode(v, up, t, name)
             self._scenario_at(t, "options['tension_scale']")
-        entry = self._entry(t, up, v)
+        if self._surface is not None:
+            surface, drawn = draw_surface(self._surface, irr_seed, self.scenario.irregularity)
+        entry = self._entry(t, up, v, surface)
         n_steps = self.episode_steps(v)
         act = Actuator(self.actuator_params, self.dt_s, self.n_pantographs)
         ep = _Episode(v, up, t, self.target_force_at(v), n_steps, entry, act)
+        ep.irregularity = self.scenario.irregularity if surface is None else surface
         n_rec = n_steps * self.n_substeps + 1
         n_p = self.n_pantographs
         ep.rec_t = np.zeros(n_rec)
@@ -552,6 +611,9 @@ class PantographEnv(gym.Env):
             "speed_kmh": v, "uplift_scale": up, "tension_scale": t, "target_force_N": ep.target_N,
             "n_steps": n_steps, **self._state_info(ep, true),
         }
+        if surface is not None:
+            info["irregularity_seed"] = irr_seed
+            info["surface_irregularity"] = drawn
         return obs, info
 
     def _sense(self, entry: _Entry, actuator_N: np.ndarray, contact_N: np.ndarray | None = None) -> dict:
@@ -808,7 +870,7 @@ class _Finished:
 
 class DoublePantographEnv(PantographEnv):
     __doc__ = None
-    _DEFAULTS = {"n_pantographs": 2}
+    _DEFAULTS = {"n_pantographs": 2, "n_spans": 17}
     _TITLE = "pcenv/DoublePantograph-v0"
 
     def __init__(self, **kwargs):

@@ -9,7 +9,10 @@ contact, the contact force's direction) of
 when a step fails. Factories must be module-level functions so that environments pickle. A stepper
 may also offer ``step_pantographs(force_N)``, the step with an extra force on the pantographs' DOFs
 only (as both solvers do): the environments then call it instead of ``step``, unless a subclass
-or wrapper redefines ``step`` (or ``run``/``_run``) above it.
+or wrapper redefines ``step`` (or ``run``/``_run``) above it. With ``surface_irregularity`` the
+environments need ``set_surface_profile(profile)`` too (both solvers have it): replace the
+system's running-surface profile (a callable x_m -> height in m, or None) and reset to t = 0,
+without rebuilding the catenary or the modes.
 """
 
 from __future__ import annotations

@@ -11,7 +11,8 @@ from __future__ import annotations
 from collections import OrderedDict
 
 from pcenv.catenary.model import CatenaryModel
-from pcenv.config.schema import ScenarioParams
+from pcenv.config.schema import IrregularityParams, ScenarioParams
+from pcenv.envs.surface import episode_profile
 from pcenv.irregularity import dropper_height_errors, surface_profile
 from pcenv.pantograph import Pantograph, build_pantograph
 from pcenv.solver.system import CoupledSystem
@@ -65,9 +66,17 @@ def scaled_uplift(pantograph: Pantograph, uplift_scale: float = 1.0) -> Pantogra
     return pantograph
 
 
-def build_env_system(s: ScenarioParams, speed_kmh: float, uplift_scale: float) -> CoupledSystem:
-    """A coupled system for one environment (as :func:`pcenv.simulate.build_system`, uplift scaled)."""
+def build_env_system(s: ScenarioParams, speed_kmh: float, uplift_scale: float,
+                     surface: IrregularityParams | None = None) -> CoupledSystem:
+    """A coupled system for one environment (as :func:`pcenv.simulate.build_system`, uplift scaled).
+
+    ``surface``: the irregularity whose running surface (bumps and random profile) the collectors
+    see (an episode's, :func:`pcenv.envs.surface.episode_profile`), None: the scenario's own. The
+    catenary (its statics) always follows the scenario's dropper errors.
+    """
     cat = catenary_model(s)
     pans = [scaled_uplift(build_pantograph(s.pantograph), uplift_scale) for _ in s.pantograph_offsets_m]
     starts = [s.start_m - off for off in s.pantograph_offsets_m]
-    return CoupledSystem(cat, pans, speed_kmh, starts, surface_profile(s.irregularity, s.catenary.length_m))
+    length = s.catenary.length_m
+    profile = surface_profile(s.irregularity, length) if surface is None else episode_profile(surface, length)
+    return CoupledSystem(cat, pans, speed_kmh, starts, profile)

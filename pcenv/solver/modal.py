@@ -272,6 +272,19 @@ class ModalStepper:
             vals = np.array([sy.profile(float(g)) for g in grid])
         self._pvals = np.ascontiguousarray(vals)
 
+    def set_surface_profile(self, profile) -> None:
+        """Replace the running-surface profile (a callable x_m -> extra wire height in m, or None)
+        of the system and the 5 mm table the kernel reads, keeping the modes, matrices and
+        everything else; then back to the static initial state at t = 0, as :meth:`reset` (the
+        contact reference depends on the profile under the collectors). The stepper then runs
+        exactly as one built on a system with that profile."""
+        if profile is not None and not callable(profile):
+            raise ValueError(f"profile={profile!r}: must be None or a callable x_m -> height (m)")
+        self.system.profile = profile
+        self._profile_grid()
+        self._cat = self._cat[:8] + (self._pvals,) + self._cat[9:]
+        self.reset()
+
     # ------------------------------------------------------------------ state
     def reset(self, speed_kmh: float | None = None) -> None:
         """Back to the static initial state at t = 0 (at a new speed if given)."""

@@ -147,6 +147,20 @@ class ReferenceStepper:
         self.fnl = _nonlinear_force(n, self.Bd, self.lam_d, bs, self.lam_c)
         self._f_extra = np.zeros(n)
 
+    def set_surface_profile(self, profile) -> None:
+        """Replace the system's running-surface profile (a callable x_m -> extra wire height in m,
+        or None), keeping the factorisation; the initial state's contact reference is solved
+        again for it (the statics themselves do not change) and the stepper goes back to t = 0,
+        as :meth:`reset`."""
+        if profile is not None and not callable(profile):
+            raise ValueError(f"profile={profile!r}: must be None or a callable x_m -> height (m)")
+        sy = self.system
+        sy.profile = profile
+        self._u0 = sy.initial_state()
+        self._lam_d0 = sy.initial_dropper_force.copy()
+        self._active0 = sy.initial_dropper_active.copy()
+        self.reset()
+
     @property
     def t_s(self) -> float:
         return self.step_index * self.dt_s

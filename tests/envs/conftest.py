@@ -50,6 +50,27 @@ def run_episode(env, seed, actions=None, max_steps=None):
             return out
 
 
+def assert_same_episode(a, b):
+    """Two ``run_episode`` outputs are identical: observations, rewards and contact forces."""
+    assert len(a["obs"]) == len(b["obs"])
+    for x, y in zip(a["obs"], b["obs"]):
+        np.testing.assert_array_equal(x, y)
+    assert a["rew"] == b["rew"]
+    for x, y in zip(a["info"][1:], b["info"][1:]):
+        np.testing.assert_array_equal(x["contact_force_N"], y["contact_force_N"])
+
+
+def assert_record_matches_simulation(rec, res, n_collectors):
+    """An environment's solver-rate record equals ``pcenv.simulate``'s result over their common steps."""
+    n = min(len(rec["t_s"]), len(res.t_s))
+    assert n > 200
+    np.testing.assert_array_equal(rec["t_s"][:n], res.t_s[:n])
+    for j in range(n_collectors):
+        np.testing.assert_allclose(rec["contact_force_N"][:n, 0, j], res.contact_force_N(0, j)[:n],
+                                   rtol=1e-12, atol=1e-9)
+    return n
+
+
 @pytest.fixture(scope="module")
 def lite_quick():
     from pcenv.envs.pantograph_env import PantographLiteEnv

@@ -48,9 +48,14 @@ def test_default_layouts_fit_their_lines():
     single = PantographEnv()
     assert (single.start_m, single.section_m) == (25.0, (100.0, 400.0))
     assert single.episode_steps(350.0) == int(np.ceil(375.0 / (350 / 3.6 * 0.002)))
-    double = DoublePantographEnv()
-    assert (double.start_m, double.section_m) == (215.0, (240.0, 295.0))
-    assert double.section_m[1] + 200.0 + 350 / 3.6 * 0.002 + 0.3 <= 500.0
+    double = DoublePantographEnv()  # 17 spans: the seed-double study's layout, six spans for both
+    assert (double.n_spans, double.scenario.catenary.length_m) == (17, 850.0)
+    assert (double.start_m, double.section_m) == (225.0, (300.0, 600.0))
+    assert double.section_m[1] + 200.0 + 350 / 3.6 * 0.002 + 0.3 <= 850.0
+    assert double.episode_steps(350.0) == int(np.ceil(575.0 / (350 / 3.6 * 0.002))) == 2958
+    short = DoublePantographEnv(n_spans=10)  # the paper's 500 m line: the general rule, one span
+    assert (short.start_m, short.section_m) == (215.0, (240.0, 295.0))
+    assert short.section_m[1] + 200.0 + 350 / 3.6 * 0.002 + 0.3 <= 500.0
     lite = PantographLiteEnv()
     assert (lite.start_m, lite.section_m, lite.scenario.pantograph.name) == (30.0, (240.0, 360.0), "en50318-2mass")
     assert PantographEnv(pantograph_model="lumped").scenario.pantograph.name == "dsa380"

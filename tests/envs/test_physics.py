@@ -9,7 +9,7 @@ from pcenv.envs.stepper import reference_stepper
 from pcenv.errors import SimulationError
 from pcenv.metrics import force_statistics
 
-from .conftest import QUICK
+from .conftest import QUICK, assert_record_matches_simulation
 
 LITE = QUICK["pcenv/PantographLite-v0"]
 SEED_LUMPED = dict(pantograph_model="lumped", start_m=50.0, section_m=(100.0, 250.0))
@@ -250,10 +250,5 @@ def test_passive_env_reproduces_the_simulator(cls, env_id):
     episode(env, [0.0])
     rec = env.episode_record()
     res = simulate(env.scenario)  # the env's own scenario: same line, mesh, dt, start, speed
-    n = min(len(rec["t_s"]), len(res.t_s))
-    assert n > 200
-    np.testing.assert_array_equal(rec["t_s"][:n], res.t_s[:n])
-    for j in range(env.n_collectors):
-        np.testing.assert_allclose(rec["contact_force_N"][:n, 0, j], res.contact_force_N(0, j)[:n],
-                                   rtol=1e-12, atol=1e-9)
+    n = assert_record_matches_simulation(rec, res, env.n_collectors)
     np.testing.assert_allclose(rec["position_m"][:n, 0], res.position_m(0)[:n], rtol=1e-14)

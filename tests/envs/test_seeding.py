@@ -10,7 +10,7 @@ import pytest
 import pcenv  # noqa: F401
 from pcenv.envs.pantograph_env import PantographEnv, PantographLiteEnv
 
-from .conftest import QUICK, run_episode
+from .conftest import QUICK, assert_same_episode, run_episode
 
 LITE = "pcenv/PantographLite-v0"
 # speed, uplift and noise all drawn from the env's np_random
@@ -18,12 +18,7 @@ RANDOM = dict(QUICK[LITE], speed_kmh=(200.0, 260.0), uplift_scale=(0.9, 1.1))
 
 
 def same(a, b):
-    assert len(a["obs"]) == len(b["obs"])
-    for x, y in zip(a["obs"], b["obs"]):
-        np.testing.assert_array_equal(x, y)
-    assert a["rew"] == b["rew"]
-    for x, y in zip(a["info"][1:], b["info"][1:]):
-        np.testing.assert_array_equal(x["contact_force_N"], y["contact_force_N"])
+    assert_same_episode(a, b)
 
 
 def test_same_seed_same_episode_and_other_seed_differs():

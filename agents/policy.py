@@ -1,0 +1,219 @@
+"""Self-contained policy files: an SB3 zip with a ``pcenv.json`` member, and their loader.
+
+A policy file is the zip that stable-baselines3 writes (``data``, ``policy.pth``, ...) with one more
+member, ``pcenv.json`` (SB3's loader reads only ``data`` and the ``.pth`` members, so it ignores it):
+
+- ``format`` ("pcenv-policy"), ``format_version`` (1), ``name``, ``algo``, ``env_id``, ``seed``,
+  ``num_timesteps``, ``pcenv_version``, ``sb3_version``;
+- ``env_kwargs``: the ``gym.make`` arguments of training (ranges and perturbations included);
+- ``eval_env_kwargs``: the arguments the policy's inputs and outputs depend on (observation mode,
+  actuator, history lengths, control period, number of pantographs), to pass when evaluating;
+- ``observation_space`` / ``action_space``: ``{"shape": [...]}``; ``observation_names``;
+- ``obs_normalization``: null, or VecNormalize's observation statistics ``{mean, var, epsilon,
+  clip_obs, count}``: :meth:`PolicyController.predict` applies them, so raw observations go in.
+
+Importing this module does not import torch or stable-baselines3; :func:`load_policy` does.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from pcenv.errors import ConfigError
+
+POLICY_MEMBER = "pcenv.json"
+FORMAT = "pcenv-policy"
+FORMAT_VERSION = 1
+ALGOS = ("ppo", "sac", "td3")
+
+
+class PolicyFileError(ConfigError):
+    """A policy file that cannot be used, or an environment that does not fit it (one line)."""
+
+    def __init__(self, message: str, path: str = "policy", value=None):
+        self.path, self.value, self.allowed = path, value, message
+        Exception.__init__(self, message)
+
+
+# ---------------------------------------------------------------------------------------------
+# writing
+
+
+def obs_normalization(vec_normalize) -> dict | None:
+    """VecNormalize's observation statistics as plain data (None without observation normalisation)."""
+    if vec_normalize is None or not getattr(vec_normalize, "norm_obs", False):
+        return None
+    rms = vec_normalize.obs_rms
+    return {"mean": np.asarray(rms.mean, dtype=np.float64).tolist(),
+            "var": np.asarray(rms.var, dtype=np.float64).tolist(),
+            "count": float(rms.count), "epsilon": float(vec_normalize.epsilon),
+            "clip_obs": float(vec_normalize.clip_obs)}
+
+
+def policy_meta(*, name: str, algo: str, env_id: str, env_kwargs: dict, env_info: dict, vec_normalize=None,
+                num_timesteps: int = 0, seed: int | None = None) -> dict:
+    """The ``pcenv.json`` record of a model (see the module docstring)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    def ver(pkg):
+        try:
+            return version(pkg)
+        except PackageNotFoundError:
+            return None
+
+    return {
+        "format": FORMAT, "format_version": FORMAT_VERSION, "name": name, "algo": algo, "env_id": env_id,
+        "seed": seed, "num_timesteps": int(num_timesteps),
+        "env_kwargs": env_kwargs, "eval_env_kwargs": env_info["interface_kwargs"],
+        "observation_space": {"shape": list(env_info["observation_shape"])},
+        "action_space": {"shape": list(env_info["action_shape"])},
+        "observation_names": env_info.get("observation_names", []),
+        "obs_normalization": obs_normalization(vec_normalize),
+        "pcenv_version": ver("pcenv"), "sb3_version": ver("stable_baselines3"),
+    }
+
+
+def policy_zip_bytes(model, meta: dict) -> bytes:
+    """``model.save`` into memory, plus the ``pcenv.json`` member."""
+    buf = io.BytesIO()
+    model.save(buf)
+    with zipfile.ZipFile(buf, "a", compression=zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr(POLICY_MEMBER, json.dumps(meta, indent=2))
+    return buf.getvalue()
+
+
+def save_policy(model, path: str | Path, meta: dict) -> Path:
+    """Write the policy file atomically (a reader sees the old file or the new one)."""
+    from pcenv.io import atomic_write_bytes
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return atomic_write_bytes(path, policy_zip_bytes(model, meta))
+
+
+# ---------------------------------------------------------------------------------------------
+# reading
+
+
+def read_policy_meta(path: str | Path) -> dict:
+    """The ``pcenv.json`` record of a policy file, checked (PolicyFileError otherwise)."""
+    p = Path(path)
+    if not p.exists():
+        raise PolicyFileError(f"policy file {p} does not exist", value=str(p))
+    if not p.is_file():
+        raise PolicyFileError(f"policy file {p} is not a file", value=str(p))
+    if not zipfile.is_zipfile(p):
+        raise PolicyFileError(f"policy file {p} is not a zip archive (corrupt, or not a policy saved by "
+                              "agents.train)", value=str(p))
+    try:
+        with zipfile.ZipFile(p) as zf:
+            names = zf.namelist()
+            if POLICY_MEMBER not in names and "data" not in names:
+                raise PolicyFileError(f"policy file {p} is not a policy zip (corrupt or truncated: it has neither "
+                                      f"SB3's data member nor {POLICY_MEMBER})", value=str(p))
+            if POLICY_MEMBER not in names:
+                raise PolicyFileError(f"policy file {p} has no {POLICY_MEMBER} member (a plain SB3 zip? policies "
+                                      "saved by agents.train carry one)", value=str(p))
+            raw = zf.read(POLICY_MEMBER)
+    except (zipfile.BadZipFile, OSError, EOFError, RuntimeError) as exc:
+        raise PolicyFileError(f"policy file {p} is a corrupt zip archive ({exc})", value=str(p)) from None
+    try:
+        meta = json.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} is not valid JSON ({exc})", value=str(p)) from None
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} is not a {FORMAT} record", value=str(p))
+    if meta.get("format_version") != FORMAT_VERSION:
+        raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} format_version {meta.get('format_version')!r} "
+                              f"is not supported (this pcenv reads {FORMAT_VERSION})", value=str(p))
+    for key in ("algo", "env_id", "observation_space", "action_space"):
+        if key not in meta:
+            raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} lacks {key!r}", value=str(p))
+    if meta["algo"] not in ALGOS:
+        raise PolicyFileError(f"policy file {p}: algo {meta['algo']!r} is not one of {list(ALGOS)}", value=str(p))
+    return meta
+
+
+class PolicyController:
+    """A trained policy with its observation normalisation: raw observations in, actions out."""
+
+    def __init__(self, model, meta: dict, path: str | Path | None = None):
+        self.model = model
+        self.meta = meta
+        self.path = Path(path) if path is not None else None
+        self.name = meta.get("name") or (self.path.stem if self.path else meta["algo"])
+        self.algo = meta["algo"]
+        self.env_id = meta["env_id"]
+        self.env_kwargs = dict(meta.get("env_kwargs") or {})
+        self.eval_env_kwargs = dict(meta.get("eval_env_kwargs") or {})
+        self.observation_shape = tuple(meta["observation_space"]["shape"])
+        self.action_shape = tuple(meta["action_space"]["shape"])
+        self.num_timesteps = meta.get("num_timesteps")
+        norm = meta.get("obs_normalization")
+        if norm is not None:
+            self._mean = np.asarray(norm["mean"], dtype=np.float64)
+            self._std = np.sqrt(np.asarray(norm["var"], dtype=np.float64) + float(norm["epsilon"]))
+            self._clip = float(norm["clip_obs"])
+            if self._mean.shape != self.observation_shape:
+                raise PolicyFileError(f"policy {self.name}: obs_normalization has shape {self._mean.shape}, "
+                                      f"the observation space {self.observation_shape}")
+        else:
+            self._mean = None
+
+    def __repr__(self) -> str:
+        return f"PolicyController({self.name!r}, algo={self.algo!r}, env_id={self.env_id!r})"
+
+    def normalize_obs(self, obs) -> np.ndarray:
+        """The observation as the network saw it in training (VecNormalize.normalize_obs, float32)."""
+        obs = np.asarray(obs)
+        if self._mean is None:
+            return obs.astype(np.float32, copy=False)
+        return np.clip((obs - self._mean) / self._std, -self._clip, self._clip).astype(np.float32)
+
+    def predict(self, obs, state=None, episode_start=None, deterministic: bool = True):
+        """``(action, state)`` for one observation (shape ``observation_shape``) or a batch ``(n, ...)``."""
+        obs = np.asarray(obs)
+        shape = self.observation_shape
+        if obs.shape != shape and obs.shape[1:] != shape:
+            raise ValueError(f"observation of shape {obs.shape}: the policy {self.name} takes {shape} or (n, *{shape})")
+        return self.model.predict(self.normalize_obs(obs), state=state, episode_start=episode_start,
+                                  deterministic=deterministic)
+
+    def reset(self) -> None:
+        """Start of an episode (the MLP policies keep no state; kept for recurrent controllers)."""
+
+    def check_env(self, env) -> None:
+        """Refuse an environment (gym.Env or VecEnv) whose spaces differ from the policy's."""
+        got = tuple(env.observation_space.shape)
+        if got != self.observation_shape:
+            raise PolicyFileError(f"the environment's observation space has shape {got}, the policy {self.name} "
+                                  f"(trained on {self.env_id}) expects {self.observation_shape}; pass its "
+                                  f"eval_env_kwargs {self.eval_env_kwargs}", path="env", value=got)
+        act = tuple(env.action_space.shape)
+        if act != self.action_shape:
+            raise PolicyFileError(f"the environment's action space has shape {act}, the policy {self.name} "
+                                  f"(trained on {self.env_id}) gives {self.action_shape}", path="env", value=act)
+
+
+def load_policy(path: str | Path, device: str = "cpu") -> PolicyController:
+    """Load a policy file written by :mod:`agents.train` (final_model.zip, best_model.zip, checkpoints)."""
+    meta = read_policy_meta(path)
+    import stable_baselines3
+
+    cls = getattr(stable_baselines3, meta["algo"].upper())
+    try:
+        model = cls.load(str(path), device=device)
+    except Exception as exc:  # noqa: BLE001  (torch, pickle and zip errors of a damaged file)
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise PolicyFileError(f"policy file {path}: cannot load the {meta['algo']} model ({msg})",
+                              value=str(path)) from None
+    got = tuple(model.observation_space.shape)
+    if got != tuple(meta["observation_space"]["shape"]):
+        raise PolicyFileError(f"policy file {path}: the model's observation shape {got} differs from "
+                              f"{POLICY_MEMBER}'s {tuple(meta['observation_space']['shape'])}", value=str(path))
+    return PolicyController(model, meta, path)

@@ -1,0 +1,526 @@
+# Gains written by `pcenv tune` (pcenv/controllers/tuning.py); do not edit by hand.
+pcenv/Pantograph-v0:
+  frame:
+    lqg:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller lqg --env-kwarg actuator.location=frame
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: frame
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.1435215454619558
+        objective: 0.8384232640032493
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.6949017185412935
+      modes: 3
+      q_force: 1.0
+      r_force: 0.28318005283477987
+      wire_memory_s: 2.2888149748162383
+      wire_noise_m: 0.019618229151959054
+      wire_stiffness_N_m: 0.0
+    pid:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller pid --env-kwarg actuator.location=frame
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: frame
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.362521303304985
+        objective: 1.310004840554032
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.947483537249047
+      cutoff_hz: 183.10519798529918
+      kd: 0.004986049678946055
+      ki: 0.09236365695650714
+      kp: 0.26062711725239707
+    repetitive:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller repetitive --env-kwarg actuator.location=frame
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: frame
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.16899016811884252
+        objective: 0.9009566058683839
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.7319664377495414
+      cutoff_hz: 20.0
+      harmonics: 12
+      kp: 0.016389409574477876
+      leak: 0.0
+      max_hz: 5.115883339408664
+      min_gain: 0.05
+      mu: 0.0024288947966077013
+      response_hz:
+      - 0.5
+      - 1.0
+      - 1.5
+      - 2.0
+      - 3.0
+      - 4.0
+      - 5.0
+      - 6.0
+      - 7.0
+      - 8.0
+      - 9.0
+      - 10.0
+      - 11.0
+      - 12.0
+      - 13.0
+      - 14.0
+      - 16.0
+      - 18.0
+      - 20.0
+      - 22.0
+      - 25.0
+      response_im:
+      - - -0.31449045480759164
+        - -0.3909847760179308
+        - -0.628428381817213
+        - -0.8927704020109777
+        - -0.9518369598427695
+        - -0.6727496525641121
+        - -0.9158668144743045
+        - -0.10444473723514472
+        - 0.2744827341542076
+        - 0.4011161121616432
+        - 0.39331226390942764
+        - 0.4445135736462558
+        - 0.6209721292516456
+        - 0.4648277392310618
+        - -0.3690443092977587
+        - -0.15618222714787497
+        - -0.06199564402668382
+        - -0.01625545935942492
+        - -0.005758100042301014
+        - -0.0015726405853620094
+        - 2.7423362786999784e-05
+      response_re:
+      - - 1.0363104375077679
+        - 0.8361085383170366
+        - 0.8747590757666031
+        - 0.5854113193565552
+        - 0.12281436712373374
+        - -0.48091232505232107
+        - -0.7447480732984154
+        - -0.8920323014927005
+        - -0.6147900869881538
+        - -0.40786342770257705
+        - -0.2053634555733678
+        - -0.15751959465980694
+        - 0.10309899782420906
+        - 0.9970552748718864
+        - 0.23518996315757082
+        - 0.028869352920622388
+        - -0.016746501381105342
+        - -0.01666332215651905
+        - -0.007923349232511223
+        - -0.0061169356295243445
+        - -0.002614240003052564
+    skyhook:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller skyhook --env-kwarg actuator.location=frame
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: frame
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.10926081968396849
+        objective: 0.7187340229848557
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.6094732033008872
+      c_Ns_m: 1507.7644376573287
+      k_N_m: 16.43100102088857
+  head:
+    lqg:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller lqg --env-kwarg actuator.location=head
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: head
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.13935592020160423
+        objective: 0.9211917564734448
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.7818358362718406
+      modes: 3
+      q_force: 1.0
+      r_force: 0.3032983830060871
+      wire_memory_s: 0.6070689229520895
+      wire_noise_m: 0.00010321282770791999
+      wire_stiffness_N_m: 0.0
+    pid:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller pid --env-kwarg actuator.location=head
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: head
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.33658902434882493
+        objective: 1.1422919247168546
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.8057029003680297
+      cutoff_hz: 183.10519798529918
+      kd: 0.00997209935789211
+      ki: 0.09236365695650714
+      kp: 0.5212542345047941
+    repetitive:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller repetitive --env-kwarg actuator.location=head
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: head
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.1328732437988037
+        objective: 0.7381895719826757
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.6053163281838719
+      cutoff_hz: 20.0
+      harmonics: 14
+      kp: 0.07832380010563225
+      leak: 0.0
+      max_hz: 34.355681559971096
+      min_gain: 0.05
+      mu: 0.0021114194378278038
+      response_hz:
+      - 0.5
+      - 1.0
+      - 1.5
+      - 2.0
+      - 3.0
+      - 4.0
+      - 5.0
+      - 6.0
+      - 7.0
+      - 8.0
+      - 9.0
+      - 10.0
+      - 11.0
+      - 12.0
+      - 13.0
+      - 14.0
+      - 16.0
+      - 18.0
+      - 20.0
+      - 22.0
+      - 25.0
+      response_im:
+      - - -0.2650997688472069
+        - -0.3005852168668806
+        - -0.43995988828692845
+        - -0.559289743345798
+        - -0.3962891478704945
+        - -0.15213436482483428
+        - 0.11833873349075422
+        - -0.20383151024369353
+        - -0.5124887454571503
+        - -0.6971593812990515
+        - -0.6408960763889133
+        - -0.6428687492571156
+        - -0.6278053019923826
+        - -0.412809385901259
+        - -0.7300559186646655
+        - -0.7495149191030073
+        - -0.6247712526558848
+        - -0.29821368170144835
+        - -0.20866249125298944
+        - -0.12434094762678995
+        - -0.04266792890497687
+      response_re:
+      - - 1.031326868603477
+        - 0.8103349889112663
+        - 0.8188744065513897
+        - 0.5649816084974323
+        - 0.27471562122352533
+        - 0.12268177690000329
+        - 0.46834086639225503
+        - 0.7984825451574542
+        - 0.6763689756013106
+        - 0.5034523345167371
+        - 0.3026309984906235
+        - 0.20843596387281296
+        - -0.004884722133490217
+        - 0.22539636757894624
+        - 0.0747609031838123
+        - -0.10392801468466689
+        - -0.30203726275963594
+        - -0.42841984018344503
+        - -0.34087553257495495
+        - -0.3769056025655002
+        - -0.31996578314709073
+    skyhook:
+      _tuned:
+        command: pcenv tune --env pcenv/Pantograph-v0 --controller skyhook --env-kwarg actuator.location=head
+        date: '2026-12-17'
+        env_kwargs:
+          actuator:
+            location: head
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.29770182071008855
+        objective: 1.1943318922006279
+        passive_std_N:
+        - 27.629907406940866
+        - 24.912737109232193
+        - 52.70580989129654
+        - 55.54331838338212
+        - 68.92828229523928
+        - 73.60766190964846
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.8699077990377478
+      c_Ns_m: 100.0
+      k_N_m: 300.0
