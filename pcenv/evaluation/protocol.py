@@ -225,3 +225,25 @@ def format_table(result: dict) -> str:
 def public(result: dict) -> dict:
     """The result without its private (plotting) entries."""
     return {k: v for k, v in result.items() if not k.startswith("_")}
+
+
+def format_markdown(result: dict, pantograph: int = 0) -> str:
+    """A markdown table of one pantograph's rows: std per speed and its reduction, mean force, loss,
+    and the reduction averaged over the speeds."""
+    rows = [r for r in result["results"] if r["pantograph"] == pantograph]
+    speeds = result["speeds_kmh"]
+    names = list(dict.fromkeys(r["controller"] for r in rows))
+    head = ("| controller | " + " | ".join(f"{v:g} km/h std N (red. %)" for v in speeds) +
+            " | mean red. % | mean force N (passive) at 350 | loss % at 350 | actuator rms N at 350 |")
+    lines = [head, "|" + "---|" * (len(speeds) + 5)]
+    for name in names:
+        mine = {r["speed_kmh"]: r for r in rows if r["controller"] == name}
+        cells = [f"{mine[v]['std_N']:.1f} ({mine[v]['std_reduction_pct']:+.1f})" for v in speeds]
+        mean_red = float(np.mean([mine[v]["std_reduction_pct"] for v in speeds]))
+        at = mine.get(350.0)
+        ref = next((r for r in rows if r["controller"] == "passive" and r["speed_kmh"] == 350.0), None)
+        extra = (f"{at['mean_N']:.1f} ({ref['mean_N']:.1f}) | {at['loss_pct']:.3f} | {at['actuator_rms_N']:.1f}"
+                 if at is not None and ref is not None else "- | - | -")
+        label = Path(name).name if name.endswith(".zip") else name
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {mean_red:+.1f} | {extra} |")
+    return "\n".join(lines)

@@ -158,3 +158,17 @@ def test_importing_the_controllers_and_the_evaluation_never_imports_torch():
             "print('torch' in sys.modules, 'stable_baselines3' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False"]
+
+
+@pytest.mark.parametrize("location", ["head", "frame"])
+def test_each_tuned_classical_controller_beats_passive_on_a_held_out_episode(location):
+    """The bundled tuned gains, one test-set episode at 350 km/h (seed 1,000,000, its irregularity)."""
+    from pcenv.evaluation import evaluate
+
+    res = evaluate("pcenv/Pantograph-v0", ["pid", "skyhook", "lqg", "repetitive"], speeds_kmh=(350.0,), episodes=1,
+                   env_kwargs={"actuator": {"location": location}}, progress=False)
+    red = {r["controller"]: r["std_reduction_pct"] for r in res["results"]}
+    assert all(red[c] > 0.0 for c in ("pid", "skyhook", "lqg", "repetitive")), red
+    # the strongest of them cuts it by more than a quarter (head: the span-periodic feedforward; frame: skyhook)
+    best = "repetitive" if location == "head" else "skyhook"
+    assert max(red, key=red.get) == best and red[best] > 25.0, red
