@@ -11,10 +11,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
+from pcenv.evaluation.protocol import EVAL_SEED
+
 METRIC_KEYS = ("std_N", "mean_N", "loss_pct", "actuator_rms_N")
-# Seeds of the held-out episodes of the periodic evaluation (EVAL_SEED + i): apart from the final test
-# episodes of pcenv.evaluation (seeds from 1,000,000), so best_model.zip is not chosen on them.
-EVAL_SEED = 500_000
+# Seeds of the held-out episodes of the periodic evaluation (EVAL_SEED + i, pcenv.evaluation.protocol):
+# apart from the final test episodes of pcenv.evaluation (seeds from TEST_SEED), so best_model.zip is
+# not chosen on them, and above every seed training uses (agents.config.check_seed, agents.train).
 
 
 @dataclass

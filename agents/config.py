@@ -21,6 +21,7 @@ from pathlib import Path
 import yaml
 
 from pcenv.errors import ConfigError
+from pcenv.evaluation.protocol import EVAL_SEED, TEST_SEED
 
 ALGOS = ("ppo", "sac", "td3")
 OFF_POLICY = ("sac", "td3")
@@ -38,7 +39,7 @@ RUN_KEYS = {
     "env_kwargs": "arguments of gym.make for training",
     "eval_env_kwargs": "arguments of gym.make for the periodic evaluation, on top of env_kwargs",
     "eval_freq": "evaluate every this many environment steps (0: never)",
-    "n_eval_episodes": "episodes of the periodic evaluation (seeds 500000, 500001, ...)",
+    "n_eval_episodes": f"episodes of the periodic evaluation (seeds {EVAL_SEED} + i, below {TEST_SEED})",
     "save_freq": "checkpoint every this many environment steps (0: only at the end)",
     "torch_threads": "torch.set_num_threads for the learner",
     "log_interval": "SB3 log_interval (rollouts for PPO, episodes for SAC/TD3)",
@@ -322,9 +323,13 @@ def _algo_value(algo, key, v, where):
 
 
 def env_class(env_id: str):
-    import gymnasium as gym
+    """The entry point of a registered Gymnasium id (a pcenv id's class, by pcenv.envs.factory)."""
+    from pcenv.envs import factory
+    from pcenv.envs.registration import ENV_IDS
 
-    import pcenv  # noqa: F401  (registers the ids)
+    if env_id in ENV_IDS:
+        return factory.env_class(env_id)
+    import gymnasium as gym
 
     try:
         spec = gym.spec(env_id)
@@ -338,18 +343,10 @@ def env_class(env_id: str):
 
 
 def env_arguments(env_id: str) -> list[str]:
-    """Names the environment's constructor accepts (the first ``__init__`` in its MRO that names any)."""
-    cls = env_class(env_id)
-    for klass in getattr(cls, "__mro__", (cls,)):
-        init = klass.__dict__.get("__init__") if isinstance(klass, type) else klass
-        if init is None:
-            continue
-        params = inspect.signature(init).parameters.values()
-        named = [p.name for p in params if p.name != "self"
-                 and p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)]
-        if named:
-            return named
-    return []
+    """Names the environment's constructor accepts (:func:`pcenv.envs.factory.init_arguments`)."""
+    from pcenv.envs.factory import init_arguments
+
+    return init_arguments(env_class(env_id))
 
 
 def check_env_kwargs(env_id: str, kwargs: dict, key: str, where: str) -> dict:
@@ -358,10 +355,17 @@ def check_env_kwargs(env_id: str, kwargs: dict, key: str, where: str) -> dict:
     for k in kwargs:
         if k not in allowed:
             raise _unknown(f"{key}.{k}", allowed, f"argument of {env_id}", where, kwargs[k])
-    import gymnasium as gym
+    from pcenv.envs.registration import ENV_IDS
 
     try:
-        env = gym.make(env_id, **kwargs)
+        if env_id in ENV_IDS:
+            from pcenv.envs.factory import make_env
+
+            env = make_env(env_id, kwargs)
+        else:
+            import gymnasium as gym
+
+            env = gym.make(env_id, **kwargs)
     except (ValueError, TypeError, KeyError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(key, f"{key} (in {where}): {msg}") from None
@@ -437,6 +441,10 @@ def resolve_hyperparams(algo: str, env_id: str, hp: dict, file: str, override_ke
     out["eval_env_kwargs"] = copy.deepcopy(_mapping("eval_env_kwargs", hp.get("eval_env_kwargs"), w("eval_env_kwargs")))
     out["eval_freq"] = _int("eval_freq", hp.get("eval_freq", 20000), w("eval_freq"), 0)
     out["n_eval_episodes"] = _int("n_eval_episodes", hp.get("n_eval_episodes", 2), w("n_eval_episodes"), 1)
+    if out["n_eval_episodes"] > TEST_SEED - EVAL_SEED:
+        raise HyperparamError("n_eval_episodes", hp["n_eval_episodes"],
+                              f"must be at most {TEST_SEED - EVAL_SEED}: the periodic evaluation's seeds "
+                              f"{EVAL_SEED} + i must stay below the test episodes' {TEST_SEED}", w("n_eval_episodes"))
     out["save_freq"] = _int("save_freq", hp.get("save_freq", 50000), w("save_freq"), 0)
     out["torch_threads"] = _int("torch_threads", hp.get("torch_threads", DEFAULT_TORCH_THREADS), w("torch_threads"), 1)
     out["log_interval"] = _int("log_interval", hp.get("log_interval", 1 if algo == "ppo" else 4),
@@ -507,6 +515,18 @@ def _normalize(v, gamma, w) -> dict:
     return out
 
 
+def check_seed(seed, n_envs: int) -> int:
+    """``--seed``: an integer >= 0 whose ``n_envs`` environments (seeds ``seed + i``) stay below
+    ``EVAL_SEED``, so training never runs the periodic evaluation's episodes nor the test episodes."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ConfigError("--seed", seed, "must be an integer >= 0")
+    if seed + n_envs > EVAL_SEED:
+        raise ConfigError("--seed", seed, f"must be at most {EVAL_SEED - n_envs} with n_envs={n_envs}: the training "
+                          f"environments take seeds seed + i (i < n_envs), which must stay below {EVAL_SEED} (the "
+                          f"periodic evaluation's seeds; the test episodes' start at {TEST_SEED})")
+    return seed
+
+
 def resolve_config(algo: str, env_id: str, seed: int = 0, overrides=(), hyperparams_file=None,
                    n_timesteps: int | None = None, check_env: bool = True) -> tuple[dict, dict | None]:
     """The run's resolved configuration ``{algo, env_id, seed, hyperparams_file, hyperparams}`` and
@@ -521,6 +541,7 @@ def resolve_config(algo: str, env_id: str, seed: int = 0, overrides=(), hyperpar
         hp["n_timesteps"] = n_timesteps
         keys.append("n_timesteps")
     resolved, info = resolve_hyperparams(algo, env_id, hp, file, keys, check_env=check_env)
+    check_seed(seed, resolved["n_envs"])
     return {"algo": algo, "env_id": env_id, "seed": seed, "hyperparams_file": file, "hyperparams": resolved}, info
 
 

@@ -199,6 +199,115 @@ class PolicyController:
             raise PolicyFileError(f"the environment's action space has shape {act}, the policy {self.name} "
                                   f"(trained on {self.env_id}) gives {self.action_shape}", path="env", value=act)
 
+    def check_evaluation_env(self, env) -> None:
+        """Refuse an evaluation environment that is not the policy's own, bar the training randomisation.
+
+        Beyond the spaces (:meth:`check_env`): what defines the policy's inputs and outputs, its
+        ``eval_env_kwargs`` (observation mode, every actuator field, history lengths, control period,
+        number of pantographs) and ``observation_names``, and the plant, compared with the training
+        environment built from ``env_kwargs`` (no reset: no modal basis): :data:`PLANT_FIELDS`. Speed,
+        uplift and tension ranges and the running-surface irregularity may differ (the protocol's test
+        conditions replace them). One line naming the policy, the field and both values."""
+        from agents.config import describe_env
+        from pcenv.envs.factory import make_env
+
+        label = str(self.path) if self.path is not None else self.name
+        got = describe_env(env)
+        mine, theirs = _plain(self.eval_env_kwargs), _plain(got["interface_kwargs"])
+        for key in sorted(set(mine) | set(theirs)):
+            _refuse_difference(label, key, mine.get(key, _ABSENT), theirs.get(key, _ABSENT))
+        try:
+            train_env = make_env(self.env_id, self.env_kwargs)
+        except (ValueError, TypeError, KeyError) as exc:
+            msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise PolicyFileError(f"policy {label}: its training environment {self.env_id} with env_kwargs "
+                                  f"{self.env_kwargs} cannot be built here ({msg})", path="env") from None
+        try:
+            mine, mine_cat = plant_description(train_env), repr(train_env.unwrapped.scenario.catenary)
+        finally:
+            train_env.close()
+        theirs = plant_description(env)
+        for key in PLANT_FIELDS:
+            _refuse_difference(label, key, mine[key], theirs[key])
+        their_cat = repr(env.unwrapped.scenario.catenary)
+        if mine_cat != their_cat:  # (the fields above agree, their types do not)
+            _refuse_difference(label, "catenary", mine_cat, their_cat)
+        if "observation_names" in self.meta:
+            _refuse_difference(label, "observation_names", _plain(self.meta["observation_names"]),
+                               _plain(got["observation_names"]))
+        self.check_env(env)
+
+
+# What the plant of an environment is made of (``env.unwrapped`` attributes; the catenary as built,
+# overrides and mesh included, at the nominal tension).
+PLANT_FIELDS = ("pantograph_model", "n_spans", "overrides", "dt_s", "sensor_cutoff_hz", "catenary")
+
+
+def plant_description(env) -> dict:
+    """:data:`PLANT_FIELDS` of an environment as plain data (the catenary as its parameters)."""
+    import dataclasses
+
+    u = env.unwrapped
+    cat = u.scenario.catenary
+    return {"pantograph_model": _plain(u.pantograph_model),
+            "catenary": _plain(dataclasses.asdict(cat)) if dataclasses.is_dataclass(cat) else repr(cat),
+            "n_spans": _plain(u.n_spans), "overrides": _plain(u.overrides), "dt_s": _plain(u.dt_s),
+            "sensor_cutoff_hz": _plain(u.sensor_cutoff_hz)}
+
+
+class _Absent:
+    def __repr__(self) -> str:
+        return "<not set>"
+
+
+_ABSENT = _Absent()
+
+
+def _plain(v):
+    """JSON-like data (what ``pcenv.json`` holds): tuples as lists, numpy scalars and arrays as Python."""
+    if isinstance(v, dict):
+        return {str(k): _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return _plain(v.tolist())
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def _first_difference(key: str, a, b):
+    """(dotted key, a's value, b's value) of the first leaf where ``a`` and ``b`` differ, else None."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in list(a) + [k for k in b if k not in a]:
+            d = _first_difference(f"{key}.{k}", a.get(k, _ABSENT), b.get(k, _ABSENT))
+            if d is not None:
+                return d
+        return None
+    if isinstance(a, list) and isinstance(b, list) and (len(a) == len(b) or len(repr(a)) + len(repr(b)) > 160):
+        n = max(len(a), len(b))  # long lists (observation names): the first entry that differs
+        pad = lambda x: x + [_ABSENT] * (n - len(x))  # noqa: E731
+        for i, (x, y) in enumerate(zip(pad(a), pad(b))):
+            d = _first_difference(f"{key}[{i}]", x, y)
+            if d is not None:
+                return d
+        return None
+    if a is _ABSENT or b is _ABSENT:
+        return None if a is b else (key, a, b)
+    if type(a) is not type(b) and not (isinstance(a, (int, float)) and isinstance(b, (int, float))
+                                       and not isinstance(a, bool) and not isinstance(b, bool)):
+        return key, a, b
+    return None if a == b else (key, a, b)
+
+
+def _refuse_difference(label: str, key: str, mine, theirs) -> None:
+    d = _first_difference(key, mine, theirs)
+    if d is not None:
+        field, a, b = d
+        raise PolicyFileError(f"policy {label}: {field} is {b!r} in the evaluation environment, the policy was "
+                              f"trained with {a!r}; evaluate it on its own environment (drop the --env-kwarg, or "
+                              "give policies that differ in separate calls)", path="env", value=b)
+
 
 def load_policy(path: str | Path, device: str = "cpu") -> PolicyController:
     """Load a policy file written by :mod:`agents.train` (final_model.zip, best_model.zip, checkpoints)."""

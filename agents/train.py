@@ -31,11 +31,19 @@ from pathlib import Path
 import yaml
 
 from pcenv.errors import ConfigError
+from pcenv.evaluation.protocol import EVAL_SEED
 from pcenv.io import atomic_write_bytes, atomic_write_text
 
 from agents.config import OFF_POLICY, InputError, algo_class, algo_kwargs, resolve_config, resolve_hyperparams
 
 CHECKPOINT_RE = re.compile(r"^model_(\d+)_steps\.zip$")
+
+
+def resume_seed(seed: int, steps: int, n_envs: int) -> int:
+    """The seed of a session resumed at ``steps`` (SB3 seeds environment i with it + i): fresh episodes
+    after the checkpoint, reproducible, and every environment's seed below ``EVAL_SEED``, so a resume
+    never reseeds into the periodic evaluation's seeds nor the test episodes'."""
+    return (seed + steps) % max(1, EVAL_SEED - n_envs + 1)
 
 
 @dataclass
@@ -330,7 +338,7 @@ def _session(config, env_info, run_dir: Path, ckpt: Path | None, steps: int, log
             model = cls.load(str(ckpt), env=venv, device="cpu")
             if algo in OFF_POLICY:
                 model.load_replay_buffer(str(buf))
-            model.set_random_seed(seed + steps)  # fresh, reproducible episodes after the checkpoint
+            model.set_random_seed(resume_seed(seed, steps, hp["n_envs"]))  # fresh, reproducible, below EVAL_SEED
             log(f"pcenv train: resuming {run_dir} from {ckpt.name} ({steps} steps) to {hp['n_timesteps']}")
         else:
             if norm["obs"] or norm["reward"]:

@@ -7,10 +7,24 @@ import tempfile
 from pathlib import Path
 
 
-def _umask() -> int:
-    mask = os.umask(0)
+def _read_umask() -> int:
+    """The process umask, read once at import: from /proc where Linux shows it (nothing changes), else
+    by setting and restoring it (the only moment the mask is touched)."""
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
     os.umask(mask)
     return mask
+
+
+# Files written here get 0o666 & ~UMASK. Toggling the umask on every write would leave a window in
+# which another thread creates files with mode 0666, so it is read once.
+UMASK = _read_umask()
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
@@ -21,7 +35,7 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a written result gets the usual mode
+        os.chmod(tmp, 0o666 & ~UMASK)  # mkstemp makes 0600; a written result gets the usual mode
         os.replace(tmp, path)
     except BaseException:
         try:

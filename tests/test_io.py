@@ -78,3 +78,22 @@ def test_atomic_writes_get_the_mode_of_an_ordinary_file(tmp_path):
     finally:
         os.umask(mask)
     assert path.stat().st_mode & 0o777 == 0o644  # not mkstemp's 0600
+
+
+def test_atomic_writes_leave_the_umask_alone(tmp_path, monkeypatch):
+    """The umask is read once at import: a write never sets it (another thread could create files
+    with mode 0666 while it were 0)."""
+    import os
+
+    import pcenv.io
+
+    mask = os.umask(0o022)
+    os.umask(mask)
+    assert pcenv.io.UMASK == mask
+
+    def no_umask(_mask):
+        raise AssertionError("os.umask called during an atomic write")
+
+    monkeypatch.setattr(os, "umask", no_umask)
+    path = pcenv.io.atomic_write_bytes(tmp_path / "r.bin", b"x")
+    assert path.read_bytes() == b"x" and path.stat().st_mode & 0o777 == 0o666 & ~pcenv.io.UMASK

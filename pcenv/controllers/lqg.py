@@ -3,7 +3,8 @@
 Design model (built from the environment's own pantograph, so it fits every model):
 the pantograph's M, C, K with each collector held by a spring k_eq to the wire, k_eq the contact
 stiffness in series with the wire's static stiffness (its mean over the middle span, shared by
-the collectors); reduced to its ``modes`` lowest modes. The wire's height w at the pantograph is
+the collectors); reduced to its ``modes`` lowest modes among those the actuator, the contacts or
+the frame sensor see (modes orthogonal to all three cannot be controlled or observed). The wire's height w at the pantograph is
 an unknown slowly varying disturbance (w_{k+1} = rho w_k + noise), the actuator a first-order lag
 behind a delay of whole control steps (the actuator's delay rounded up). Discretised exactly
 (zero-order hold) at the control step. The LQR weighs the contact-force deviation
@@ -57,6 +58,7 @@ class LQGDesign:
     K: np.ndarray  # LQR gain (command = -K x)
     L: np.ndarray  # Kalman filter gain (steady state): x(k|k) = x(k|k-1) + L (y - C x(k|k-1))
     wire_stiffness_N_m: float
+    mode_hz: np.ndarray  # natural frequencies of the kept modes (with the contact springs)
 
 
 _STIFFNESS: dict = {}
@@ -92,12 +94,17 @@ def design(env, p: LQGParams) -> LQGDesign:
     up = np.asarray(pg.uplift_dofs, float)
     frame = up / float(up @ up)
     w2, phi = sla.eigh(Kt, M)
-    m = min(p.modes, len(w2))
-    phi = phi[:, :m]
+    # keep the lowest modes that the actuator, the contact or the frame sensor see at all (the flexible
+    # pan-head's roll and lateral pairs are invisible to all three: they would fill the budget)
+    seen = np.max(np.abs(np.vstack([b @ phi, R @ phi, frame @ phi])), axis=0)
+    visible = np.flatnonzero(seen > 1e-9 * seen.max())
+    keep = visible[:min(p.modes, visible.size)]
+    w2, phi = w2[keep], phi[:, keep]
+    m = keep.size
     Cm = phi.T @ Cd @ phi
     rw = k_eq * R.sum(axis=0)  # generalised force of a unit wire height
     # continuous: x = [eta, eta_dot], inputs [force, wire height]
-    Ac = np.block([[np.zeros((m, m)), np.eye(m)], [-np.diag(w2[:m]), -Cm]])
+    Ac = np.block([[np.zeros((m, m)), np.eye(m)], [-np.diag(w2), -Cm]])
     Bc = np.vstack([np.zeros((m, 2)), np.stack([phi.T @ b, phi.T @ rw], axis=1)])
     big = sla.expm(np.block([[Ac, Bc], [np.zeros((2, 2 * m + 2))]]) * dt)
     Ad, Bd = big[:2 * m, :2 * m], big[:2 * m, 2 * m:]
@@ -140,7 +147,7 @@ def design(env, p: LQGParams) -> LQGDesign:
     W[2 * m, 2 * m] = p.wire_noise_m ** 2
     S = sla.solve_discrete_are(A.T, C.T, W, V)
     L = S @ C.T @ np.linalg.inv(C @ S @ C.T + V)
-    return LQGDesign(A, B, C, H, Klqr, L, kw)
+    return LQGDesign(A, B, C, H, Klqr, L, kw, np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi))
 
 
 class LQGController(Controller):

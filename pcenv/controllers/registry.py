@@ -31,6 +31,24 @@ def env_key(env) -> tuple[str, str]:
     return env_id, u.actuator_params.location
 
 
+def plant_key(env) -> dict:
+    """What tuned gains depend on besides the id: the line, the pantograph, the steps and the actuator.
+    Gains stored for another plant are not applied (a span-periodic feedforward adapted through another
+    pantograph's response can diverge)."""
+    u = getattr(env, "unwrapped", env)
+    a = u.actuator_params
+    import hashlib
+
+    digest = hashlib.sha256(repr((u.scenario.catenary, u.scenario.pantograph)).encode()).hexdigest()[:16]
+    return {"catenary": u.scenario.catenary.name, "n_spans": int(u.scenario.catenary.n_spans),
+            "parameters_sha256": digest,  # every catenary and pantograph value (mesh and overrides included)
+            "pantograph": u.scenario.pantograph.name, "n_pantographs": int(u.n_pantographs),
+            "control_dt_s": float(u.control_dt_s), "dt_s": float(u.dt_s),
+            "actuator": {"max_force_N": float(a.max_force_N), "lag_s": float(a.lag_s), "delay_s": float(a.delay_s),
+                         "rate_limit_N_s": None if a.rate_limit_N_s is None else float(a.rate_limit_N_s),
+                         "location": a.location}}
+
+
 def load_tuned(path: str | os.PathLike | None = None) -> dict:
     p = Path(path) if path is not None else TUNED_FILE
     if not p.exists():
@@ -41,10 +59,18 @@ def load_tuned(path: str | os.PathLike | None = None) -> dict:
     return data
 
 
-def tuned_params(name: str, env_id: str, location: str, path=None) -> dict:
+def tuned_params(name: str, env_id: str, location: str, path=None, plant: dict | None = None) -> dict:
     """The gains ``pcenv tune`` stored for a controller on an environment id and actuator location
-    ({} where none were tuned: the controller's defaults)."""
+    ({} where none were tuned, or where ``plant`` is given and differs from the one tuned on:
+    the controller's defaults then, with a warning)."""
     entry = load_tuned(path).get(env_id, {}).get(location, {}).get(name, {})
+    if entry and plant is not None and entry.get("_tuned", {}).get("plant") != plant:
+        import warnings
+
+        warnings.warn(f"{name}: the gains tuned for {env_id} ({location}) were tuned on another plant "
+                      f"({entry.get('_tuned', {}).get('plant')}); using the defaults. Run `pcenv tune` for this one.",
+                      stacklevel=3)
+        return {}
     return {k: v for k, v in entry.items() if not k.startswith("_")}
 
 
@@ -55,9 +81,9 @@ def identified_response(env) -> dict:
     import numpy as np
 
     from pcenv.controllers.identify import DEFAULT_FREQUENCIES_HZ, identify_response
-    from pcenv.controllers.tuning import TUNE_SPEEDS_KMH
+    from pcenv.controllers.tuning import tune_speeds
 
-    G = np.mean([identify_response(env, v, seed=0) for v in TUNE_SPEEDS_KMH], axis=0)
+    G = np.mean([identify_response(env, v, seed=0) for v in tune_speeds(env_key(env)[0])], axis=0)
     return {"response_hz": list(DEFAULT_FREQUENCIES_HZ), "response_re": G.real.tolist(), "response_im": G.imag.tolist()}
 
 
@@ -66,7 +92,7 @@ def make_controller(name: str, env, params: dict | None = None, tuned: bool = Tr
     if name not in CONTROLLERS:
         raise ValueError(f"controller {name!r}: unknown; allowed are {sorted(CONTROLLERS)} or a policy file (.zip)")
     cls = CONTROLLERS[name]
-    gains = dict(tuned_params(name, *env_key(env))) if tuned else {}
+    gains = dict(tuned_params(name, *env_key(env), plant=plant_key(env))) if tuned else {}
     gains.update(params or {})
     if name == "repetitive" and not gains.get("response_hz"):
         gains.update(identified_response(env))

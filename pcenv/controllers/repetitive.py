@@ -13,7 +13,8 @@ contact force (:mod:`pcenv.controllers.identify`):
 which, averaged over a span, shrinks the error's h-th harmonic by a factor (1 - mu / 2) per step
 as long as the phase of G is right to within 90 degrees (the classical AFC / repetitive-control
 stability condition). Harmonics above ``max_hz`` or where |G| is below ``min_gain`` are left
-alone (the frame-mounted actuator barely reaches the head above about 14 Hz). The amplitudes
+alone (the frame-mounted actuator barely reaches the head above about 14 Hz), and so are those
+beyond the highest identified frequency. The amplitudes
 start at zero every episode and learn within it: nothing carries over between episodes.
 """
 
@@ -25,6 +26,13 @@ import numpy as np
 
 from pcenv.controllers.base import Controller
 from pcenv.controllers.feedback import _positive
+
+
+def _floats(name: str, value) -> np.ndarray:
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}={value!r}: must be a list of numbers (or one list per pantograph)") from None
 
 
 @dataclass(frozen=True)
@@ -48,14 +56,13 @@ class RepetitiveParams:
                 or not 0 <= self.harmonics <= 50:
             raise ValueError(f"repetitive.harmonics={self.harmonics!r}: must be an integer in [0, 50]")
         _positive("repetitive.mu", self.mu, "must be a finite adaptation gain >= 0")
-        if not 0 <= float(self.leak) < 1:
+        if _positive("repetitive.leak", self.leak, "must be in [0, 1)") >= 1:
             raise ValueError(f"repetitive.leak={self.leak!r}: must be in [0, 1)")
         _positive("repetitive.max_hz", self.max_hz, "must be a frequency > 0 Hz", zero_ok=False)
         _positive("repetitive.min_gain", self.min_gain, "must be a gain >= 0")
         _positive("repetitive.kp", self.kp, "must be a finite gain >= 0")
         _positive("repetitive.cutoff_hz", self.cutoff_hz, "must be a cutoff > 0 Hz", zero_ok=False)
-        f = np.asarray(self.response_hz, dtype=float)
-        re, im = np.asarray(self.response_re, dtype=float), np.asarray(self.response_im, dtype=float)
+        f, re, im = (_floats(f"repetitive.{k}", getattr(self, k)) for k in ("response_hz", "response_re", "response_im"))
         if f.ndim != 1 or f.size < 2 or np.any(np.diff(f) <= 0):
             raise ValueError(f"repetitive.response_hz={list(self.response_hz)!r}: must be at least two increasing "
                              "frequencies (Hz); identify them with `pcenv tune --controller repetitive`")
@@ -97,7 +104,8 @@ class RepetitiveController(Controller):
         g0 = self._G[p, 0]
         G = np.where(f_hz == 0.0, g0, G)  # DC: the lowest identified frequency's gain
         mag2 = np.abs(G) ** 2
-        keep = (f_hz <= self.params.max_hz) & (np.sqrt(mag2) >= self.params.min_gain)
+        # beyond the identified band G is unknown (interp would hold its last value): left alone
+        keep = (f_hz <= min(self.params.max_hz, self._f[-1])) & (np.sqrt(mag2) >= self.params.min_gain)
         eps = (0.1 * self.params.min_gain) ** 2
         return np.where(keep, np.conj(G) / (mag2 + eps), 0.0)
 

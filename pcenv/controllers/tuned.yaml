@@ -28,8 +28,8 @@ pcenv/Pantograph-v0:
           uplift_scale:
           - 0.9
           - 1.1
-        loss_pct: 0.1435215454619558
-        objective: 0.8384232640032493
+        loss_pct: 0.12546448515137434
+        objective: 0.8135383918102236
         passive_std_N:
         - 27.629907406940866
         - 24.912737109232193
@@ -37,6 +37,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: frame
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1
@@ -44,12 +58,12 @@ pcenv/Pantograph-v0:
         - 270.0
         - 330.0
         - 390.0
-        std_ratio: 0.6949017185412935
+        std_ratio: 0.688073906658849
       modes: 3
       q_force: 1.0
-      r_force: 0.28318005283477987
-      wire_memory_s: 2.2888149748162383
-      wire_noise_m: 0.019618229151959054
+      r_force: 0.07079501320869497
+      wire_memory_s: 4.577629949632477
+      wire_noise_m: 0.0049045572879897635
       wire_stiffness_N_m: 0.0
     pid:
       _tuned:
@@ -87,6 +101,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: frame
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1
@@ -126,8 +154,8 @@ pcenv/Pantograph-v0:
           uplift_scale:
           - 0.9
           - 1.1
-        loss_pct: 0.16899016811884252
-        objective: 0.9009566058683839
+        loss_pct: 0.14213539728940858
+        objective: 0.8822312440076647
         passive_std_N:
         - 27.629907406940866
         - 24.912737109232193
@@ -135,6 +163,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: frame
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1
@@ -142,14 +184,14 @@ pcenv/Pantograph-v0:
         - 270.0
         - 330.0
         - 390.0
-        std_ratio: 0.7319664377495414
+        std_ratio: 0.7400958467182561
       cutoff_hz: 20.0
-      harmonics: 12
-      kp: 0.016389409574477876
+      harmonics: 18
+      kp: 0.17263578446997732
       leak: 0.0
-      max_hz: 5.115883339408664
+      max_hz: 11.951850601236819
       min_gain: 0.05
-      mu: 0.0024288947966077013
+      mu: 0.0032929649387237795
       response_hz:
       - 0.5
       - 1.0
@@ -252,6 +294,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: frame
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1
@@ -290,8 +346,8 @@ pcenv/Pantograph-v0:
           uplift_scale:
           - 0.9
           - 1.1
-        loss_pct: 0.13935592020160423
-        objective: 0.9211917564734448
+        loss_pct: 0.24213809753556617
+        objective: 0.8568252444542881
         passive_std_N:
         - 27.629907406940866
         - 24.912737109232193
@@ -299,6 +355,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: head
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1
@@ -306,12 +376,12 @@ pcenv/Pantograph-v0:
         - 270.0
         - 330.0
         - 390.0
-        std_ratio: 0.7818358362718406
-      modes: 3
+        std_ratio: 0.614687146918722
+      modes: 5
       q_force: 1.0
-      r_force: 0.3032983830060871
-      wire_memory_s: 0.6070689229520895
-      wire_noise_m: 0.00010321282770791999
+      r_force: 0.14159002641738994
+      wire_memory_s: 2.2888149748162383
+      wire_noise_m: 0.019618229151959054
       wire_stiffness_N_m: 0.0
     pid:
       _tuned:
@@ -349,6 +419,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: head
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1
@@ -389,7 +473,7 @@ pcenv/Pantograph-v0:
           - 0.9
           - 1.1
         loss_pct: 0.1328732437988037
-        objective: 0.7381895719826757
+        objective: 0.7348660993175743
         passive_std_N:
         - 27.629907406940866
         - 24.912737109232193
@@ -397,6 +481,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: head
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1
@@ -404,12 +502,12 @@ pcenv/Pantograph-v0:
         - 270.0
         - 330.0
         - 390.0
-        std_ratio: 0.6053163281838719
+        std_ratio: 0.6019928555187707
       cutoff_hz: 20.0
       harmonics: 14
       kp: 0.07832380010563225
       leak: 0.0
-      max_hz: 34.355681559971096
+      max_hz: 41.90588990517679
       min_gain: 0.05
       mu: 0.0021114194378278038
       response_hz:
@@ -514,6 +612,20 @@ pcenv/Pantograph-v0:
         - 55.54331838338212
         - 68.92828229523928
         - 73.60766190964846
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: head
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 1
+          n_spans: 10
+          pantograph: hybrid
+          parameters_sha256: f15235d8df1787fa
         seeds:
         - 0
         - 1

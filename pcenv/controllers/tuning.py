@@ -8,7 +8,7 @@ tuning environment has the training conditions (``pcenv.evaluation.protocol.TRAI
 uplift and tension perturbations, random running-surface irregularities) under the given arguments. The
 objective is the mean over the tuning episodes of std / passive std, plus 1 per percent of
 contact loss and a penalty where the mean force leaves 5 % of passive's. Tuning episodes run at
-``TUNE_SPEEDS_KMH`` (inside the 250-400 km/h training range, none of them a test speed) with seeds
+``tune_speeds(env_id)`` (inside the training range, none of them a test speed) with seeds
 0, 1, ... (training seeds; the test set starts at 1,000,000), so nothing of the test set is seen.
 The span-periodic controller first identifies its response G(f) on the same conditions (noise
 off, seed 0; averaged over the tuning speeds). Deterministic: the same call gives the same gains.
@@ -27,6 +27,12 @@ import numpy as np
 import yaml
 
 TUNE_SPEEDS_KMH = (270.0, 330.0, 390.0)
+TUNE_SPEEDS_BY_ENV = {"pcenv/PantographLite-v0": (210.0, 260.0, 310.0)}  # its training range: 200-320 km/h
+
+
+def tune_speeds(env_id: str) -> tuple[float, ...]:
+    """Tuning speeds of an environment id (km/h): inside its training range, none a test speed."""
+    return TUNE_SPEEDS_BY_ENV.get(env_id, TUNE_SPEEDS_KMH)
 N_RANDOM = 16  # random candidates of the first stage
 RANDOM_SEED = 0  # their generator's seed (the procedure is deterministic)
 ROUNDS = 1
@@ -36,7 +42,7 @@ FACTORS = (0.5, 2.0)
 SEARCH = {
     "pid": {"kp": (0.01, 2.0), "ki": (0.01, 20.0), "kd": (0.0, 0.005), "cutoff_hz": (1.0, 100.0)},
     "skyhook": {"c_Ns_m": (10.0, 2000.0), "k_N_m": (0.0, 3000.0)},
-    "repetitive": {"mu": (3e-4, 8e-3), "harmonics": (4, 20), "kp": (0.0, 0.4), "max_hz": (10.0, 40.0)},
+    "repetitive": {"mu": (3e-4, 8e-3), "harmonics": (4, 20), "kp": (0.0, 0.4), "max_hz": (5.0, 25.0)},
     "lqg": {"r_force": (0.01, 10.0), "wire_noise_m": (1e-5, 1e-2), "wire_memory_s": (0.05, 5.0), "modes": (1, 6)},
 }
 INTEGER_STEPS = {"harmonics": (-2, 2), "modes": (-1, 1)}
@@ -90,12 +96,12 @@ def objective(results, passive) -> tuple[float, float, float]:
     return total / n, ratio / n, lost / n
 
 
-def identify_averaged(env_id: str, env_kwargs: dict, speeds=TUNE_SPEEDS_KMH):
+def identify_averaged(env_id: str, env_kwargs: dict, speeds=None):
     from pcenv.controllers.identify import DEFAULT_FREQUENCIES_HZ, identify_response
     from pcenv.envs.factory import make_env
 
     env = make_env(env_id, {**env_kwargs, "sensor_noise_scale": 0.0})
-    G = np.mean([identify_response(env, v, seed=0) for v in speeds], axis=0)
+    G = np.mean([identify_response(env, v, seed=0) for v in (speeds or tune_speeds(env_id))], axis=0)
     env.close()
     return DEFAULT_FREQUENCIES_HZ, G
 
@@ -114,7 +120,7 @@ def _candidates(value, name):
 
 def tune(env_id: str, name: str, env_kwargs: dict | None = None, episodes: int = 2, out=None, progress=True):
     """Tune ``name`` on ``env_id``; writes its entry into the tuned-gains file; returns (entry, path)."""
-    from pcenv.controllers.registry import CONTROLLERS, TUNED_FILE, env_key, load_tuned, make_controller
+    from pcenv.controllers.registry import CONTROLLERS, TUNED_FILE, env_key, load_tuned, make_controller, plant_key
     from pcenv.envs.factory import make_env
 
     if name not in SEARCH:
@@ -128,7 +134,8 @@ def tune(env_id: str, name: str, env_kwargs: dict | None = None, episodes: int =
     key = env_key(env)
     seeds = list(range(episodes))
     log = print if progress else (lambda *a, **k: None)
-    passive = _episodes(env, make_controller("passive", env), TUNE_SPEEDS_KMH, seeds)
+    speeds = tune_speeds(env_id)
+    passive = _episodes(env, make_controller("passive", env), speeds, seeds)
     gains = {f.name: f.default for f in dataclasses.fields(CONTROLLERS[name].Params)}
     if name == "repetitive":
         log("identifying the command-to-force response ...")
@@ -137,7 +144,7 @@ def tune(env_id: str, name: str, env_kwargs: dict | None = None, episodes: int =
 
     def score(g):
         ctl = make_controller(name, env, g, tuned=False)
-        return objective(_episodes(env, ctl, TUNE_SPEEDS_KMH, seeds), passive)
+        return objective(_episodes(env, ctl, speeds, seeds), passive)
 
     def show(label, res):
         log(f"{label}: score {res[0]:.4f} (std ratio {res[1]:.4f}, loss {res[2]:.3f} %)")
@@ -161,8 +168,8 @@ def tune(env_id: str, name: str, env_kwargs: dict | None = None, episodes: int =
                     best, gains = res, trial
     env.close()
     entry = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in gains.items()}
-    entry["_tuned"] = {"objective": float(best[0]), "std_ratio": float(best[1]), "loss_pct": float(best[2]), "passive_std_N": [p[0] for p in passive],
-                       "speeds_kmh": list(TUNE_SPEEDS_KMH), "seeds": seeds, "env_kwargs": env_kwargs,
+    entry["_tuned"] = {"plant": plant_key(env), "objective": float(best[0]), "std_ratio": float(best[1]), "loss_pct": float(best[2]), "passive_std_N": [p[0] for p in passive],
+                       "speeds_kmh": list(speeds), "seeds": seeds, "env_kwargs": env_kwargs,
                        "command": "pcenv tune " + " ".join(shlex.quote(a) for a in sys.argv[2:]) if sys.argv[1:2] == ["tune"]
                        else f"tune({env_id!r}, {name!r}, {env_kwargs!r}, {episodes})",
                        "date": datetime.date.today().isoformat()}

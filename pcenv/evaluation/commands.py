@@ -26,10 +26,8 @@ def _kwargs(items: list[str], flag: str) -> dict:
 
 
 def _speeds(text: str | None):
-    from pcenv.evaluation import TEST_SPEEDS_KMH
-
     if text is None:
-        return TEST_SPEEDS_KMH
+        return None  # the environment's test speeds
     try:
         vals = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
@@ -46,7 +44,7 @@ def add_parsers(sub) -> None:
     sp.add_argument("--env", help="environment id (default: the policy's)")
     sp.add_argument("--controller", action="append", default=[], metavar="NAME_OR_ZIP",
                     help="passive, pid, skyhook, repetitive or a policy file .zip (repeatable)")
-    sp.add_argument("--speeds", help="comma-separated speeds in km/h (default 300,325,350,375,400)")
+    sp.add_argument("--speeds", help="comma-separated speeds in km/h (default the test speeds: 300,325,350,375,400; Lite 200-300)")
     sp.add_argument("--episodes", type=int, default=DEFAULT_EPISODES, help=f"episodes per speed (default {DEFAULT_EPISODES})")
     sp.add_argument("--seed", type=int, default=TEST_SEED, help=f"first episode seed (default {TEST_SEED})")
     sp.add_argument("--env-kwarg", action="append", default=[], metavar="KEY=VALUE",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,15 @@ def _plt():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _save(fig, path, dpi: int = 110) -> Path:
+    """The figure as PNG, written atomically (a reader sees the old figure or the new one)."""
+    from pcenv.io import atomic_write_bytes
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return atomic_write_bytes(path, buf.getvalue())
 
 
 def _label(name: str) -> str:
@@ -49,7 +59,7 @@ def plot_evaluation(result: dict, out_dir: str | Path) -> list[Path]:
         ax.legend(fontsize=8)
     fig.tight_layout()
     path = out / "std_by_speed.png"
-    fig.savefig(path, dpi=110)
+    _save(fig, path)
     plt.close(fig)
     written.append(path)
     # traces: first episode at each speed, every controller, over the section
@@ -72,7 +82,7 @@ def plot_evaluation(result: dict, out_dir: str | Path) -> list[Path]:
             ax.legend(fontsize=8, ncol=len(names))
         fig.tight_layout()
         path = out / f"traces_{v:g}kmh.png"
-        fig.savefig(path, dpi=110)
+        _save(fig, path)
         plt.close(fig)
         written.append(path)
     # learning curves of the policies whose run folder is at hand (progress.csv)
@@ -105,6 +115,6 @@ def learning_curve(run_dir, path) -> Path | None:
         ax.set_xlabel("env steps")
         ax.set_title(key)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    _save(fig, path)
     plt.close(fig)
     return Path(path)

@@ -4,11 +4,17 @@ Test set (fixed before any training): speeds 300, 325, 350, 375 and 400 km/h, th
 irregularity ``TEST_SURFACE`` and the environment's default sensor noise; episode k at every
 speed is ``reset(seed=TEST_SEED + k, options={"speed_kmh": v})``, so its sensor noise and its
 random irregularity (where the environment draws one) come from seeds at or above
-``TEST_SEED`` = 1,000,000, which training never uses (``pcenv train`` refuses seeds that would
-reach them). Any other speed may be asked for; the same seeds are used. The environment is built
-once per call and every controller runs on it; a policy file brings the environment arguments it
-was trained with, less the training-time randomisation (speed, uplift and tension ranges,
-per-episode irregularity ranges), which the protocol replaces by its own fixed test conditions.
+``TEST_SEED`` = 1,000,000, which training never uses: ``pcenv train`` seeds its ``n_envs``
+environments with ``seed + i`` and refuses ``seed + n_envs > EVAL_SEED`` (500,000), reseeds a resumed
+session below ``EVAL_SEED`` too, and runs its periodic evaluation on ``EVAL_SEED + i`` with fewer than
+``TEST_SEED - EVAL_SEED`` episodes. Any other speed may be asked for (each once); the same seeds are
+used. The environment is built once per call and every controller runs on it; a policy file brings
+the environment arguments it was trained with, less the training-time randomisation (speed, uplift
+and tension ranges, per-episode irregularity ranges), which the protocol replaces by its own fixed
+test conditions. Once the environment is built, each policy is refused where it differs from the
+policy's own in what defines the policy's inputs and outputs (observation mode and names, actuator,
+history lengths, control period, number of pantographs) or the plant (pantograph model, catenary,
+number of spans, scenario overrides, solver time step, sensor filters).
 """
 
 from __future__ import annotations
@@ -21,6 +27,13 @@ from pathlib import Path
 import numpy as np
 
 TEST_SPEEDS_KMH = (300.0, 325.0, 350.0, 375.0, 400.0)
+# PantographLite-v0's en50318 line has a wave speed of about 437 km/h and trains at 200-320 km/h
+TEST_SPEEDS_BY_ENV = {"pcenv/PantographLite-v0": (200.0, 225.0, 250.0, 275.0, 300.0)}
+
+
+def test_speeds(env_id: str) -> tuple[float, ...]:
+    """The test speeds of an environment id (km/h)."""
+    return TEST_SPEEDS_BY_ENV.get(env_id, TEST_SPEEDS_KMH)
 # Running-surface irregularity of the test episodes (drawn from each episode's seed): a 1 mm RMS
 # random profile (1-50 m wavelengths) and one 5 mm bump in the section. Inside the training ranges.
 TEST_SURFACE = {"profile_rms_m": 0.001, "n_bumps": 1, "bump_height_m": 0.005, "bump_length_m": 1.0}
@@ -33,12 +46,18 @@ TRAINING_ENV_KWARGS = {"uplift_scale": [0.9, 1.1], "tension_scale": [0.95, 1.05]
                        "surface_irregularity": TRAINING_SURFACE}
 TRAINING_SPEEDS_KMH = (250.0, 400.0)
 TEST_SEED = 1_000_000
+# The periodic evaluation of training runs on EVAL_SEED + i (i < TEST_SEED - EVAL_SEED); training's own
+# environments are seeded below EVAL_SEED (agents.config and agents.train enforce both).
+EVAL_SEED = 500_000
 DEFAULT_EPISODES = 3
 # arguments that randomise training episodes: the protocol sets these itself
 RANDOMISATION_KWARGS = ("speed_kmh", "uplift_scale", "tension_scale", "tension_scale_levels", "surface_irregularity")
 # arguments that define what a policy sees and acts on: a policy is refused where these differ
 STRUCTURAL_KWARGS = ("catenary", "pantograph_model", "n_pantographs", "spacing_m", "n_spans", "control_dt_s", "dt_s",
-                     "history_len", "action_history_len", "actuator", "observation", "sensor_cutoff_hz")
+                     "history_len", "action_history_len", "actuator", "observation", "sensor_cutoff_hz",
+                     "overrides", "element_length_m")
+# (an --env-kwarg the policy's training arguments do not name is checked on the built environment:
+# see agents.policy.PolicyController.check_evaluation_env)
 RESULT_KEYS = ("mean_N", "std_N", "stat_min_N", "max_N", "loss_pct", "actuator_rms_N")
 
 
@@ -128,7 +147,7 @@ def _run_episode(env, controller, seed: int, speed_kmh: float):
             return info["episode_metrics"], env.unwrapped.episode_record()
 
 
-def evaluate(env_id: str | None, controllers: list[str], speeds_kmh=TEST_SPEEDS_KMH, episodes: int = DEFAULT_EPISODES,
+def evaluate(env_id: str | None, controllers: list[str], speeds_kmh=None, episodes: int = DEFAULT_EPISODES,
              seed: int = TEST_SEED, env_kwargs: dict | None = None, progress: bool = True,
              keep_traces: bool = False) -> dict:
     """Run every controller on the same episodes; returns the JSON-ready result (see docs/agents.md).
@@ -140,20 +159,32 @@ def evaluate(env_id: str | None, controllers: list[str], speeds_kmh=TEST_SPEEDS_
 
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ValueError(f"--episodes={episodes!r}: must be an integer >= 1")
-    speeds = [float(v) for v in speeds_kmh]
-    if not speeds or not all(math.isfinite(v) and v > 0 for v in speeds):
-        raise ValueError(f"--speeds={speeds_kmh!r}: must be speeds > 0 km/h")
     names = list(dict.fromkeys(controllers))
     if "passive" not in names:
         names.insert(0, "passive")
     cands = load_candidates(names)
     env_id, kwargs = resolve_env(env_id, cands, dict(env_kwargs or {}))
+    if speeds_kmh is None:
+        speeds_kmh = test_speeds(env_id)
+    speeds = [float(v) for v in speeds_kmh]
+    if not speeds or not all(math.isfinite(v) and v > 0 for v in speeds):
+        raise ValueError(f"--speeds={speeds_kmh!r}: must be speeds > 0 km/h")
+    speeds = list(dict.fromkeys(speeds))  # each speed once (a repeated one would pool its episodes twice)
     env = make_env(env_id, kwargs)
-    for c in cands:
-        if c.controller is None:
-            c.controller = make_controller(c.name, env)
-        elif hasattr(c.controller, "check_env"):
-            c.controller.check_env(env)
+    try:
+        for c in cands:  # policies first: a refusal comes before any controller is built or identified
+            if c.controller is None:
+                continue
+            if hasattr(c.controller, "check_evaluation_env"):
+                c.controller.check_evaluation_env(env)  # interface and plant against the policy's own
+            elif hasattr(c.controller, "check_env"):
+                c.controller.check_env(env)
+        for c in cands:
+            if c.controller is None:
+                c.controller = make_controller(c.name, env)
+    except BaseException:
+        env.close()
+        raise
     n_p = env.unwrapped.n_pantographs
     jobs = [(c, v, k) for v in speeds for c in cands for k in range(episodes)]
     bar = None

@@ -130,3 +130,50 @@ def test_cli_exits_2_with_one_line(capsys):
     assert "--algo" in capsys.readouterr().err
     assert main(["train", "--resume", "/nonexistent/run"]) == 2
     assert "must be a run folder" in capsys.readouterr().err
+
+
+def test_training_seeds_stay_below_the_evaluation_seeds():
+    from agents import callbacks, config
+    from agents.train import resume_seed
+    from pcenv.evaluation import protocol
+
+    assert config.EVAL_SEED is protocol.EVAL_SEED and callbacks.EVAL_SEED is protocol.EVAL_SEED
+    assert protocol.EVAL_SEED == 500_000 and protocol.TEST_SEED == 1_000_000
+    bound = protocol.EVAL_SEED
+    # environment i of a run takes seed + i: all of them below the periodic evaluation's seeds
+    assert resolve_config("sac", ENV_ID, bound - 2, ["n_envs=2"], check_env=False)[0]["seed"] == bound - 2
+    for seed, n_envs in ((bound - 1, 2), (bound, 1), (protocol.TEST_SEED, 1)):
+        with pytest.raises(ConfigError, match=rf"^--seed = {seed}: must be at most {bound - n_envs} with "
+                                              rf"n_envs={n_envs}: .*below {bound}"):
+            resolve_config("sac", ENV_ID, seed, [f"n_envs={n_envs}"], check_env=False)
+    # the periodic evaluation's episodes stay below the test episodes
+    assert _resolve(overrides=[f"n_eval_episodes={protocol.TEST_SEED - bound}"])["hyperparams"]["n_eval_episodes"] == (
+        protocol.TEST_SEED - bound)
+    with pytest.raises(ConfigError, match=rf"n_eval_episodes = {protocol.TEST_SEED - bound + 1}: must be at most "):
+        _resolve(overrides=[f"n_eval_episodes={protocol.TEST_SEED - bound + 1}"])
+    # a resumed session is reseeded below the bound too, deterministically
+    for seed, steps, n_envs in ((0, 256, 1), (bound - 1, 10_000, 1), (bound - 4, 3 * bound + 7, 4), (123, 10**12, 8)):
+        r = resume_seed(seed, steps, n_envs)
+        assert 0 <= r and r + n_envs - 1 < bound and r == resume_seed(seed, steps, n_envs)
+    assert resume_seed(1, 256, 1) == 257  # away from the bound: seed + steps, as before
+
+
+def test_env_arguments_and_checks_come_from_pcenv_envs_factory(monkeypatch):
+    from agents import config
+    from pcenv.envs import factory
+
+    assert config.env_arguments(ENV_ID) == factory.env_arguments(ENV_ID)
+    assert "speed_kmh" in config.env_arguments("pcenv/DoublePantograph-v0")
+    monkeypatch.setattr(factory, "init_arguments", lambda cls: ["only_this"])
+    assert config.env_arguments(ENV_ID) == ["only_this"]
+    monkeypatch.undo()
+    built = []
+    real = factory.make_env
+
+    def spy(env_id, kwargs=None):
+        built.append((env_id, dict(kwargs)))
+        return real(env_id, kwargs)
+
+    monkeypatch.setattr(factory, "make_env", spy)
+    info = config.check_env_kwargs(ENV_ID, {"start_m": 40.0, "section_m": [50.0, 60.0]}, "env_kwargs", "--set")
+    assert built == [(ENV_ID, {"start_m": 40.0, "section_m": [50.0, 60.0]})] and info["observation_shape"] == [16]

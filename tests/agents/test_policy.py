@@ -94,3 +94,17 @@ def test_check_env_refuses_other_shapes(sac_run):
     fake = SimpleNamespace(observation_space=gym.spaces.Box(-1, 1, (16,)), action_space=gym.spaces.Box(-1, 1, (2,)))
     with pytest.raises(PolicyFileError, match=r"action space has shape \(2,\), the policy .* gives \(1,\)"):
         policy.check_env(fake)
+
+
+def test_evaluate_refuses_a_policy_on_another_actuator(sac_run, tmp_path):
+    """The bundled hyperparameters set no actuator: an --env-kwarg naming one is checked on the built
+    environment against the policy's own (exit 2, one line)."""
+    policy = sac_run.run_dir / "final_model.zip"
+    out = subprocess.run([sys.executable, "-m", "pcenv.cli", "evaluate", "--controller", str(policy), "--speeds",
+                          "250", "--episodes", "1", "--env-kwarg", "actuator.location=head", "--quiet"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 2, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"pcenv evaluate: error: policy {policy}: actuator.location is "
+                                                   "'head' in the evaluation environment, the policy was trained "
+                                                   "with 'frame'"), out.stderr

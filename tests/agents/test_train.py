@@ -111,6 +111,32 @@ def test_sac_resume_continues(sac_run, tmp_path):
         train(resume=run, overrides=["gamma=0.9"], quiet=True)
 
 
+def test_resume_reseeds_below_the_evaluation_seeds(sac_run, tmp_path, monkeypatch):
+    """A run of seed 499,999 resumed at 256 steps: seed + steps would be the periodic evaluation's 500,255."""
+    from stable_baselines3.common.base_class import BaseAlgorithm
+
+    from agents.train import train
+    from pcenv.evaluation.protocol import EVAL_SEED
+
+    run = tmp_path / "run"
+    shutil.copytree(sac_run.run_dir, run)
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    cfg["seed"] = EVAL_SEED - 1
+    (run / "config.yml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    seeds = []
+    real = BaseAlgorithm.set_random_seed
+
+    def spy(self, seed=None):
+        seeds.append(seed)
+        return real(self, seed)
+
+    monkeypatch.setattr(BaseAlgorithm, "set_random_seed", spy)
+    res = train(resume=run, n_timesteps=384, quiet=True)
+    assert res.num_timesteps == 384
+    # (SB3's load seeds with the model's stored seed first; the session then reseeds)
+    assert seeds[-1] == (EVAL_SEED - 1 + 256) % EVAL_SEED == 255 and all(s < EVAL_SEED for s in seeds)
+
+
 def test_ppo_policy_file(ppo_run):
     from stable_baselines3 import PPO
 

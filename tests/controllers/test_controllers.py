@@ -172,3 +172,42 @@ def test_each_tuned_classical_controller_beats_passive_on_a_held_out_episode(loc
     # the strongest of them cuts it by more than a quarter (head: the span-periodic feedforward; frame: skyhook)
     best = "repetitive" if location == "head" else "skyhook"
     assert max(red, key=red.get) == best and red[best] > 25.0, red
+
+
+def test_lqg_model_keeps_only_modes_the_actuator_contact_or_sensor_see(env):
+    """The flexible pan-head's roll and lateral pairs (3.4 Hz, ...) are orthogonal to the uplift, the
+    contact rows and the frame sensor: the design model skips them and keeps the next visible modes."""
+    import scipy.linalg as sla
+
+    from pcenv.controllers.lqg import LQGParams, design
+
+    d = design(env, LQGParams(modes=3, wire_stiffness_N_m=3400.0))
+    pg = env.unwrapped._pantograph
+    R = np.asarray(pg.contact_rows, float)
+    k_eq = 1.0 / (1.0 / pg.contact_stiffness_N_m + R.shape[0] / 3400.0)
+    w2, phi = sla.eigh(np.asarray(pg.stiffness) + k_eq * R.T @ R, np.asarray(pg.mass))
+    up = np.asarray(pg.uplift_dofs, float)
+    seen = np.max(np.abs(np.vstack([up @ phi, R @ phi, up @ phi / (up @ up)])), axis=0) > 1e-9
+    assert not seen.all()  # there are invisible modes on this pantograph
+    expected = (np.sqrt(w2) / (2 * np.pi))[seen][:3]
+    np.testing.assert_allclose(d.mode_hz, expected, rtol=1e-12)
+    # static gain of the model from command to contact force: the series springs' share of a unit force
+    n = d.A.shape[0]
+    g0 = (d.H @ np.linalg.solve(np.eye(n) - d.A, d.B)).item()
+    assert 0.0 < g0 <= 1.0 + 1e-9
+
+
+def test_repetitive_leaves_harmonics_beyond_the_identified_band_alone(env):
+    lay = ObsLayout.from_env(env)
+    ctl = RepetitiveController(lay, harmonics=10, max_hz=100.0, min_gain=0.0,
+                               response_hz=(0.5, 10.0), response_re=(1.0, 1.0), response_im=(0.0, 0.0))
+    ginv = ctl._gain_inverse(np.array([[0.0, 5.0, 10.0, 10.5, 30.0]]), 0)
+    np.testing.assert_array_equal(ginv[0, 3:], 0.0)
+    assert np.all(np.abs(ginv[0, :3]) > 0.9)
+
+
+def test_repetitive_bad_numbers_name_the_field(env):
+    with pytest.raises(ValueError, match="repetitive.leak='x'"):
+        make_controller("repetitive", env, {"leak": "x", **FLAT}, tuned=False)
+    with pytest.raises(ValueError, match="repetitive.response_re="):
+        make_controller("repetitive", env, {**FLAT, "response_re": ("a", "b")}, tuned=False)

@@ -3,12 +3,13 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pcenv.evaluation import TEST_SEED, evaluate, format_table
-from pcenv.evaluation.protocol import TEST_ENV_KWARGS, Candidate, resolve_env
+from pcenv.evaluation.protocol import TEST_ENV_KWARGS, TRAINING_SURFACE, Candidate, resolve_env
 from tests.envs.conftest import quick
 
 LITE = "pcenv/PantographLite-v0"
@@ -101,3 +102,131 @@ def test_cli_writes_the_json_and_the_figures(tmp_path):
     direct = evaluate(LITE, ["pid"], speeds_kmh=(250.0,), episodes=1, env_kwargs=KW, progress=False)
     assert data["results"] == direct["results"]
     assert np.isfinite([r["std_N"] for r in data["results"]]).all()
+
+
+# ---------------------------------------------------------------------------------------------
+# policies on another environment (no SB3 needed: a policy record of a real environment, zero actions)
+
+TRAIN_KW = {**KW, "speed_kmh": [200.0, 320.0], "uplift_scale": [0.9, 1.1], "tension_scale": [0.95, 1.05],
+            "tension_scale_levels": 3, "surface_irregularity": TRAINING_SURFACE}
+
+
+class _ZeroModel:
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return np.zeros(np.shape(obs)[:-1] + (1,), dtype=np.float32), None
+
+
+def _policy(name, env_kwargs, env_id=LITE):
+    from agents.config import describe_env
+    from agents.policy import PolicyController, policy_meta
+    from pcenv.envs.factory import make_env
+
+    env = make_env(env_id, env_kwargs)
+    meta = policy_meta(name=name, algo="sac", env_id=env_id, env_kwargs=env_kwargs, env_info=describe_env(env))
+    env.close()
+    return PolicyController(_ZeroModel(), meta, name)
+
+
+@pytest.fixture
+def policies(monkeypatch):
+    """``head.zip`` (trained with the actuator at the head) and ``frame.zip`` (the default, not named)."""
+    import agents.policy
+
+    pols = {"frame.zip": _policy("frame.zip", TRAIN_KW),
+            "head.zip": _policy("head.zip", {**TRAIN_KW, "actuator": {"location": "head"}})}
+    monkeypatch.setattr(agents.policy, "load_policy", lambda spec: pols[spec])
+    return pols
+
+
+def test_a_policy_runs_on_its_own_environment_with_the_test_conditions(policies):
+    res = evaluate(None, ["frame.zip"], speeds_kmh=(250.0,), episodes=1, progress=False)
+    assert res["env"] == LITE and [r["controller"] for r in res["results"]] == ["passive", "frame.zip"]
+    # the training randomisation replaced by the test conditions
+    assert res["env_kwargs"] == {k: (list(v) if isinstance(v, tuple) else v) for k, v in
+                                 {**KW, **TEST_ENV_KWARGS}.items()}
+    zero = res["results"][1]
+    assert zero["actuator_rms_N"] == 0.0 and zero["std_N"] == res["results"][0]["std_N"]
+
+
+def test_an_env_kwarg_the_policy_did_not_name_is_refused(policies):
+    with pytest.raises(ValueError, match=r"^policy frame.zip: actuator.location is 'head' in the evaluation "
+                                         r"environment, the policy was trained with 'frame'"):
+        evaluate(None, ["frame.zip"], speeds_kmh=(250.0,), episodes=1, env_kwargs={"actuator": {"location": "head"}},
+                 progress=False)
+
+
+def test_policies_of_two_actuator_locations_are_not_run_on_one(policies):
+    for order in (["frame.zip", "head.zip"], ["head.zip", "frame.zip"]):
+        with pytest.raises(ValueError, match=r"^policy frame.zip: actuator.location is 'head'"):
+            evaluate(None, order, speeds_kmh=(250.0,), episodes=1, progress=False)
+
+
+@pytest.mark.parametrize("extra, message", [
+    ({"actuator": {"location": "frame", "max_force_N": 100.0}}, "actuator.max_force_N is 100.0 .* trained with 150.0"),
+    ({"control_dt_s": 0.01}, "control_dt_s is 0.01 .* trained with 0.005"),
+    ({"history_len": 4}, "history_len is 4 .* trained with 5"),
+    ({"pantograph_model": "rigid"}, "pantograph_model is 'rigid' .* trained with 'lumped'"),
+    ({"n_spans": 12}, "n_spans is 12 .* trained with 10"),
+    ({"overrides": ["catenary.dropper.stiffness_N_m=120000"]},
+     r"overrides is \['catenary.dropper.stiffness_N_m=120000'\] .* trained with \[\]"),
+    ({"dt_s": 0.0005}, "dt_s is 0.0005 .* trained with 0.001"),
+    ({"sensor_cutoff_hz": {"force_N": 100.0}}, r"sensor_cutoff_hz.force_N is 100.0 .* trained with None"),
+    ({"element_length_m": 0.25}, "catenary.mesh.element_length_m is 0.25 .* trained with 0.5"),
+    ({"catenary": "seed"}, "catenary"),
+])
+def test_the_evaluation_environment_must_be_the_policys_own(extra, message):
+    from agents.policy import PolicyFileError
+    from pcenv.envs.factory import make_env
+
+    pol = _policy("frame.zip", TRAIN_KW)
+    pol.check_evaluation_env(make_env(LITE, {**KW, **TEST_ENV_KWARGS}))  # the test conditions fit
+    pol.check_evaluation_env(make_env(LITE, {**KW, "speed_kmh": 300.0, "uplift_scale": 1.05}))
+    env = make_env(LITE, {**KW, **TEST_ENV_KWARGS, **extra})
+    with pytest.raises(PolicyFileError, match=message) as e:
+        pol.check_evaluation_env(env)
+    assert "\n" not in str(e.value) and str(e.value).startswith("policy frame.zip: ")
+    env.close()
+
+
+def test_observation_names_are_compared():
+    from agents.policy import PolicyFileError
+    from pcenv.envs.factory import make_env
+
+    pol = _policy("frame.zip", TRAIN_KW)
+    pol.meta["observation_names"] = list(reversed(pol.meta["observation_names"]))
+    with pytest.raises(PolicyFileError, match=r"observation_names\[0\] is 'p0.F_t\[0\]'"):
+        pol.check_evaluation_env(make_env(LITE, KW))
+
+
+def test_repeated_speeds_are_evaluated_once():
+    res = evaluate(LITE, ["pid"], speeds_kmh=(250.0, 250.0), episodes=1, env_kwargs=KW, progress=False)
+    assert res["speeds_kmh"] == [250.0]
+    assert [(r["controller"], r["speed_kmh"], r["episodes"]) for r in res["results"]] == [
+        ("passive", 250.0, 1), ("pid", 250.0, 1)]
+
+
+def test_figures_are_written_atomically(tmp_path, monkeypatch):
+    import pcenv.io
+    from pcenv.evaluation.plots import learning_curve, plot_evaluation
+
+    written = []
+    real = pcenv.io.atomic_write_bytes
+
+    def spy(path, data):
+        written.append(Path(path).name)
+        assert data.startswith(b"\x89PNG")
+        return real(path, data)
+
+    monkeypatch.setattr(pcenv.io, "atomic_write_bytes", spy)
+    rows = [{"controller": c, "speed_kmh": 250.0, "pantograph": 0, "std_N": s, "std_spread": 0.1}
+            for c, s in (("passive", 30.0), ("pid", 25.0))]
+    rec = {"position_m": np.array([[50.0], [55.0], [60.0]]),
+           "pantograph_force_N": np.array([[150.0], [170.0], [160.0]])}
+    result = {"env": LITE, "results": rows, "speeds_kmh": [250.0], "episode_seeds": [TEST_SEED],
+              "_traces": {("passive", 250.0): rec, ("pid", 250.0): rec}, "_section_m": (50.0, 60.0)}
+    paths = plot_evaluation(result, tmp_path / "fig")
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "progress.csv").write_text("time/total_timesteps,rollout/ep_rew_mean\n100,-1.0\n200,-0.5\n")
+    paths.append(learning_curve(tmp_path / "run", tmp_path / "fig" / "learning.png"))
+    assert sorted(written) == sorted(p.name for p in paths) == ["learning.png", "std_by_speed.png", "traces_250kmh.png"]
+    assert sorted(p.name for p in (tmp_path / "fig").iterdir()) == sorted(written)  # no temporary file left
