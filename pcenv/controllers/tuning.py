@@ -10,8 +10,8 @@ objective is the mean over the tuning episodes of std / passive std, plus 1 per 
 contact loss and a penalty where the mean force leaves 5 % of passive's. Tuning episodes run at
 ``tune_speeds(env_id)`` (inside the training range, none of them a test speed) with seeds
 0, 1, ... (training seeds; the test set starts at 1,000,000), so nothing of the test set is seen.
-The span-periodic controller first identifies its response G(f) on the same conditions (noise
-off, seed 0; averaged over the tuning speeds). Deterministic: the same call gives the same gains.
+The span-periodic controller first identifies its response G(f) on the same conditions (seed 0,
+averaged over the tuning speeds; sensor noise does not enter: the commands are open loop). Deterministic: the same call gives the same gains.
 """
 
 from __future__ import annotations
@@ -63,21 +63,18 @@ def _draw(rng, ranges: dict) -> dict:
 
 
 def _episodes(env, controller, speeds, seeds):
+    """(std, mean, loss %) per episode, averaged over pantographs; None for an episode that failed."""
+    from pcenv.evaluation.protocol import run_episode
+
     out = []
     for v in speeds:
         for s in seeds:
-            obs, _ = env.reset(seed=int(s), options={"speed_kmh": float(v)})
-            controller.reset()
-            while True:
-                a, _ = controller.predict(obs)
-                obs, _, term, trunc, info = env.step(a)
-                if term:
-                    out.append(None)
-                    break
-                if trunc:
-                    m = info["episode_metrics"]
-                    out.append((float(m["std_N"].mean()), float(m["mean_N"].mean()), float(m["loss_pct"].mean())))
-                    break
+            try:
+                m, _ = run_episode(env, controller, int(s), v)
+            except RuntimeError:
+                out.append(None)
+                continue
+            out.append((float(m["std_N"].mean()), float(m["mean_N"].mean()), float(m["loss_pct"].mean())))
     return out
 
 
@@ -96,16 +93,6 @@ def objective(results, passive) -> tuple[float, float, float]:
     return total / n, ratio / n, lost / n
 
 
-def identify_averaged(env_id: str, env_kwargs: dict, speeds=None):
-    from pcenv.controllers.identify import DEFAULT_FREQUENCIES_HZ, identify_response
-    from pcenv.envs.factory import make_env
-
-    env = make_env(env_id, {**env_kwargs, "sensor_noise_scale": 0.0})
-    G = np.mean([identify_response(env, v, seed=0) for v in (speeds or tune_speeds(env_id))], axis=0)
-    env.close()
-    return DEFAULT_FREQUENCIES_HZ, G
-
-
 def _fmt(g: dict, name: str) -> str:
     return " ".join(f"{k}={g[k]:.4g}" for k in SEARCH[name])
 
@@ -120,7 +107,8 @@ def _candidates(value, name):
 
 def tune(env_id: str, name: str, env_kwargs: dict | None = None, episodes: int = 2, out=None, progress=True):
     """Tune ``name`` on ``env_id``; writes its entry into the tuned-gains file; returns (entry, path)."""
-    from pcenv.controllers.registry import CONTROLLERS, TUNED_FILE, env_key, load_tuned, make_controller, plant_key
+    from pcenv.controllers.registry import (CONTROLLERS, TUNED_FILE, env_key, identified_response, load_tuned,
+                                            make_controller, plant_key)
     from pcenv.envs.factory import make_env
 
     if name not in SEARCH:
@@ -139,8 +127,7 @@ def tune(env_id: str, name: str, env_kwargs: dict | None = None, episodes: int =
     gains = {f.name: f.default for f in dataclasses.fields(CONTROLLERS[name].Params)}
     if name == "repetitive":
         log("identifying the command-to-force response ...")
-        f, G = identify_averaged(env_id, env_kwargs)
-        gains.update(response_hz=list(map(float, f)), response_re=G.real.tolist(), response_im=G.imag.tolist())
+        gains.update(identified_response(env))
 
     def score(g):
         ctl = make_controller(name, env, g, tuned=False)

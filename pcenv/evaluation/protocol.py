@@ -132,7 +132,9 @@ def resolve_env(env_id: str | None, candidates: list[Candidate], env_kwargs: dic
     return env_id, base
 
 
-def _run_episode(env, controller, seed: int, speed_kmh: float):
+def run_episode(env, controller, seed: int, speed_kmh: float):
+    """One episode of ``controller`` (deterministic actions): (episode_metrics, solver-rate record);
+    RuntimeError if the simulation fails."""
     obs, info = env.reset(seed=seed, options={"speed_kmh": float(speed_kmh)})
     if hasattr(controller, "reset"):
         controller.reset()
@@ -195,7 +197,7 @@ def evaluate(env_id: str | None, controllers: list[str], speeds_kmh=None, episod
     per: dict = {}
     traces: dict = {}
     for c, v, k in jobs:
-        m, rec = _run_episode(env, c.controller, seed + k, v)
+        m, rec = run_episode(env, c.controller, seed + k, v)
         per.setdefault((c.name, v), []).append({key: np.asarray(m[key], dtype=float) for key in RESULT_KEYS})
         if keep_traces and k == 0:
             traces[(c.name, v)] = rec
