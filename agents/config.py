@@ -43,6 +43,8 @@ RUN_KEYS = {
     "save_freq": "checkpoint every this many environment steps (0: only at the end)",
     "torch_threads": "torch.set_num_threads for the learner",
     "log_interval": "SB3 log_interval (rollouts for PPO, episodes for SAC/TD3)",
+    "residual": "null, or {controller: pid|skyhook|repetitive, scale: S (default 1), params: gains or null}: the "
+                "network's action, times S, is added to that controller's (agents/residual.py)",
 }
 # Constructor arguments that the run sets itself, or that take Python classes (not YAML data).
 RESERVED = {"policy", "env", "policy_kwargs", "tensorboard_log", "verbose", "seed", "device", "_init_setup_model"}
@@ -452,13 +454,30 @@ def resolve_hyperparams(algo: str, env_id: str, hp: dict, file: str, override_ke
     for k in algo_keys:
         if k in hp:
             out[k] = _algo_value(algo, k, hp[k], w(k))
+    from agents.residual import check_residual
+
+    out["residual"] = check_residual(hp.get("residual"), w("residual"))
     info = None
     if check_env:
         info = check_env_kwargs(env_id, out["env_kwargs"], "env_kwargs", w("env_kwargs"))
         eval_kwargs = {**out["env_kwargs"], **out["eval_env_kwargs"]}
         if out["eval_env_kwargs"]:
             check_env_kwargs(env_id, eval_kwargs, "eval_env_kwargs", w("eval_env_kwargs"))
+        if out["residual"] is not None:
+            out["residual"] = _resolve_residual(env_id, out["env_kwargs"], out["residual"], w("residual"))
     return out, info
+
+
+def _resolve_residual(env_id: str, env_kwargs: dict, spec: dict, where: str) -> dict:
+    """The residual's controller gains, fixed now on the training environment (see agents/residual.py)."""
+    from agents.residual import resolve_residual
+    from pcenv.envs.factory import make_env
+
+    env = make_env(env_id, env_kwargs)
+    try:
+        return resolve_residual(spec, env, where)
+    finally:
+        env.close()
 
 
 def _policy_kwargs(algo, cls, pk: dict, w) -> dict:

@@ -10,7 +10,11 @@ member, ``pcenv.json`` (SB3's loader reads only ``data`` and the ``.pth`` member
   actuator, history lengths, control period, number of pantographs), to pass when evaluating;
 - ``observation_space`` / ``action_space``: ``{"shape": [...]}``; ``observation_names``;
 - ``obs_normalization``: null, or VecNormalize's observation statistics ``{mean, var, epsilon,
-  clip_obs, count}``: :meth:`PolicyController.predict` applies them, so raw observations go in.
+  clip_obs, count}``: :meth:`PolicyController.predict` applies them, so raw observations go in;
+- ``residual`` (absent or null for a plain policy): ``{controller, scale, params}`` of a residual
+  policy (:mod:`agents.residual`): the network takes the observation with the controller's action
+  appended and its output, times ``scale``, is added to that action. The controller is rebuilt
+  from ``params`` on the evaluation environment (:meth:`PolicyController.bind`).
 
 Importing this module does not import torch or stable-baselines3; :func:`load_policy` does.
 """
@@ -29,6 +33,7 @@ from pcenv.errors import ConfigError
 POLICY_MEMBER = "pcenv.json"
 FORMAT = "pcenv-policy"
 FORMAT_VERSION = 1
+RESIDUAL_FORMAT_VERSION = 2  # a residual policy's file: a reader that predates them refuses it cleanly
 ALGOS = ("ppo", "sac", "td3")
 
 
@@ -56,7 +61,7 @@ def obs_normalization(vec_normalize) -> dict | None:
 
 
 def policy_meta(*, name: str, algo: str, env_id: str, env_kwargs: dict, env_info: dict, vec_normalize=None,
-                num_timesteps: int = 0, seed: int | None = None) -> dict:
+                num_timesteps: int = 0, seed: int | None = None, residual: dict | None = None) -> dict:
     """The ``pcenv.json`` record of a model (see the module docstring)."""
     from importlib.metadata import PackageNotFoundError, version
 
@@ -67,13 +72,15 @@ def policy_meta(*, name: str, algo: str, env_id: str, env_kwargs: dict, env_info
             return None
 
     return {
-        "format": FORMAT, "format_version": FORMAT_VERSION, "name": name, "algo": algo, "env_id": env_id,
+        "format": FORMAT, "format_version": FORMAT_VERSION if residual is None else RESIDUAL_FORMAT_VERSION,
+        "name": name, "algo": algo, "env_id": env_id,
         "seed": seed, "num_timesteps": int(num_timesteps),
         "env_kwargs": env_kwargs, "eval_env_kwargs": env_info["interface_kwargs"],
         "observation_space": {"shape": list(env_info["observation_shape"])},
         "action_space": {"shape": list(env_info["action_shape"])},
         "observation_names": env_info.get("observation_names", []),
         "obs_normalization": obs_normalization(vec_normalize),
+        "residual": residual,
         "pcenv_version": ver("pcenv"), "sb3_version": ver("stable_baselines3"),
     }
 
@@ -128,14 +135,25 @@ def read_policy_meta(path: str | Path) -> dict:
         raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} is not valid JSON ({exc})", value=str(p)) from None
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} is not a {FORMAT} record", value=str(p))
-    if meta.get("format_version") != FORMAT_VERSION:
+    if meta.get("format_version") not in (FORMAT_VERSION, RESIDUAL_FORMAT_VERSION):
         raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} format_version {meta.get('format_version')!r} "
-                              f"is not supported (this pcenv reads {FORMAT_VERSION})", value=str(p))
+                              f"is not supported (this pcenv reads {FORMAT_VERSION} and {RESIDUAL_FORMAT_VERSION})",
+                              value=str(p))
     for key in ("algo", "env_id", "observation_space", "action_space"):
         if key not in meta:
             raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER} lacks {key!r}", value=str(p))
     if meta["algo"] not in ALGOS:
         raise PolicyFileError(f"policy file {p}: algo {meta['algo']!r} is not one of {list(ALGOS)}", value=str(p))
+    if meta.get("residual") is not None:
+        from agents.residual import check_residual
+
+        try:
+            res = check_residual(meta["residual"], where=f"{p}: {POLICY_MEMBER}")
+        except ConfigError as exc:
+            raise PolicyFileError(f"policy file {p}: {exc}", value=str(p)) from None
+        if not res["params"]:
+            raise PolicyFileError(f"policy file {p}: {POLICY_MEMBER}'s residual has no params (the controller's "
+                                  "gains)", value=str(p))
     return meta
 
 
@@ -154,14 +172,18 @@ class PolicyController:
         self.observation_shape = tuple(meta["observation_space"]["shape"])
         self.action_shape = tuple(meta["action_space"]["shape"])
         self.num_timesteps = meta.get("num_timesteps")
+        self.residual = meta.get("residual")
+        self._composer = None
+        # what the network takes: the observation, plus the controller's action for a residual policy
+        self.model_input_shape = model_input_shape(meta)
         norm = meta.get("obs_normalization")
         if norm is not None:
             self._mean = np.asarray(norm["mean"], dtype=np.float64)
             self._std = np.sqrt(np.asarray(norm["var"], dtype=np.float64) + float(norm["epsilon"]))
             self._clip = float(norm["clip_obs"])
-            if self._mean.shape != self.observation_shape:
+            if self._mean.shape != self.model_input_shape:
                 raise PolicyFileError(f"policy {self.name}: obs_normalization has shape {self._mean.shape}, "
-                                      f"the observation space {self.observation_shape}")
+                                      f"the network's input {self.model_input_shape}")
         else:
             self._mean = None
 
@@ -169,7 +191,8 @@ class PolicyController:
         return f"PolicyController({self.name!r}, algo={self.algo!r}, env_id={self.env_id!r})"
 
     def normalize_obs(self, obs) -> np.ndarray:
-        """The observation as the network saw it in training (VecNormalize.normalize_obs, float32)."""
+        """The network's input as it saw it in training (VecNormalize.normalize_obs, float32); for a
+        residual policy the observation with the controller's action appended."""
         obs = np.asarray(obs)
         if self._mean is None:
             return obs.astype(np.float32, copy=False)
@@ -181,11 +204,38 @@ class PolicyController:
         shape = self.observation_shape
         if obs.shape != shape and obs.shape[1:] != shape:
             raise ValueError(f"observation of shape {obs.shape}: the policy {self.name} takes {shape} or (n, *{shape})")
-        return self.model.predict(self.normalize_obs(obs), state=state, episode_start=episode_start,
-                                  deterministic=deterministic)
+        if self.residual is None:
+            return self.model.predict(self.normalize_obs(obs), state=state, episode_start=episode_start,
+                                      deterministic=deterministic)
+        if self._composer is None:
+            raise PolicyFileError(f"policy {self.name} is a residual policy on the {self.residual['controller']} "
+                                  "controller: bind it to its environment first (PolicyController.bind(env); "
+                                  "pcenv evaluate does)", path="env")
+        base = self._composer.base_action(obs, episode_start=episode_start)
+        x = self.normalize_obs(self._composer.augment(obs, base))
+        res, state = self.model.predict(x, state=state, episode_start=episode_start, deterministic=deterministic)
+        return self._composer.combine(base, res), state
 
     def reset(self) -> None:
-        """Start of an episode (the MLP policies keep no state; kept for recurrent controllers)."""
+        """Start of an episode (the MLP policies keep no state; a residual policy's controller does)."""
+        if self._composer is not None:
+            self._composer.reset()
+
+    def bind(self, env) -> None:
+        """Build a residual policy's controller on ``env`` (a gym.Env, or a VecEnv whose first
+        environment stands for all) from the gains in the file (no-op for a plain policy)."""
+        if self.residual is None:
+            return
+        from agents.residual import ResidualComposer
+
+        if hasattr(env, "envs"):  # DummyVecEnv (possibly under VecNormalize: .envs is forwarded)
+            env = env.envs[0]
+        try:
+            self._composer = ResidualComposer(self.residual, env)
+        except (ValueError, TypeError, KeyError, AttributeError) as exc:
+            msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise PolicyFileError(f"policy {self.name}: its {self.residual.get('controller')!r} controller cannot "
+                                  f"be built from the file's residual.params ({msg})", path="residual") from None
 
     def check_env(self, env) -> None:
         """Refuse an environment (gym.Env or VecEnv) whose spaces differ from the policy's."""
@@ -236,6 +286,7 @@ class PolicyController:
             _refuse_difference(label, "observation_names", _plain(self.meta["observation_names"]),
                                _plain(got["observation_names"]))
         self.check_env(env)
+        self.bind(env)
 
 
 # What the plant of an environment is made of (``env.unwrapped`` attributes; the catenary as built,
@@ -322,7 +373,15 @@ def load_policy(path: str | Path, device: str = "cpu") -> PolicyController:
         raise PolicyFileError(f"policy file {path}: cannot load the {meta['algo']} model ({msg})",
                               value=str(path)) from None
     got = tuple(model.observation_space.shape)
-    if got != tuple(meta["observation_space"]["shape"]):
+    if got != model_input_shape(meta):
         raise PolicyFileError(f"policy file {path}: the model's observation shape {got} differs from "
-                              f"{POLICY_MEMBER}'s {tuple(meta['observation_space']['shape'])}", value=str(path))
+                              f"{POLICY_MEMBER}'s {model_input_shape(meta)}", value=str(path))
     return PolicyController(model, meta, path)
+
+
+def model_input_shape(meta: dict) -> tuple:
+    """Shape of the network's input: the observation's, one more entry per action for a residual policy."""
+    shape = tuple(meta["observation_space"]["shape"])
+    if meta.get("residual") is None:
+        return shape
+    return shape[:-1] + (shape[-1] + int(meta["action_space"]["shape"][-1]),)

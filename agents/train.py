@@ -159,7 +159,8 @@ class _Saver:
         c = self.config
         return policy_meta(name=name, algo=c["algo"], env_id=c["env_id"], env_kwargs=c["hyperparams"]["env_kwargs"],
                            env_info=self.env_info, vec_normalize=model.get_vec_normalize_env(),
-                           num_timesteps=model.num_timesteps, seed=c["seed"])
+                           num_timesteps=model.num_timesteps, seed=c["seed"],
+                           residual=c["hyperparams"].get("residual"))
 
     def policy(self, model, path: Path, name: str) -> Path:
         from agents.policy import save_policy
@@ -326,7 +327,8 @@ def _session(config, env_info, run_dir: Path, ckpt: Path | None, steps: int, log
     torch.set_num_threads(hp["torch_threads"])
     saver = _Saver(run_dir, config, env_info)
     norm = hp["normalize"]
-    venv = make_vec_env(env_id, hp["env_kwargs"], hp["n_envs"], hp["vec_env"], hp["start_method"])
+    venv = make_vec_env(env_id, hp["env_kwargs"], hp["n_envs"], hp["vec_env"], hp["start_method"],
+                        residual=hp.get("residual"))
     stash = None
     try:
         cls = algo_class(algo)
@@ -365,7 +367,8 @@ def _session(config, env_info, run_dir: Path, ckpt: Path | None, steps: int, log
             TimingCallback(timing),
             EpisodeMetricsCallback(),
             CheckpointCallback(hp["save_freq"], saver.checkpoint, timing),
-            PeriodicEvalCallback(lambda: make_env(env_id, eval_kwargs, monitor=False), hp["eval_freq"],
+            PeriodicEvalCallback(lambda: make_env(env_id, eval_kwargs, monitor=False, residual=hp.get("residual")),
+                                 hp["eval_freq"],
                                  hp["n_eval_episodes"], timing,
                                  lambda rs: atomic_write_text(eval_file, evaluations_csv(rs)), saver.best,
                                  rows=rows, log=log),

@@ -69,3 +69,14 @@ def test_statics_reports_balance(capsys):
     assert main(["statics", "en50318", "--set", "mesh.element_length_m=1.0"]) == 0
     out = capsys.readouterr().out
     assert "weight carried 14244.12 N" in out and "sum of holding forces 14244.12 N" in out
+
+
+def test_python_m_pcenv_is_the_pcenv_command():
+    """``python -m pcenv`` parses and fails as ``pcenv`` does (its usage line, exit 2 on bad input)."""
+    ok = subprocess.run([sys.executable, "-m", "pcenv", "--help"], capture_output=True, text=True, timeout=120)
+    assert ok.returncode == 0 and ok.stdout.startswith("usage: pcenv "), ok.stderr
+    bad = subprocess.run([sys.executable, "-m", "pcenv", "simulate", "no-such-scenario", "--quiet"],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2
+    lines = bad.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("pcenv simulate: error:") and "no-such-scenario" in lines[0]

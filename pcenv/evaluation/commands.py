@@ -49,7 +49,11 @@ def add_parsers(sub) -> None:
     sp.add_argument("--seed", type=int, default=TEST_SEED, help=f"first episode seed (default {TEST_SEED})")
     sp.add_argument("--env-kwarg", action="append", default=[], metavar="KEY=VALUE",
                     help="environment argument, VALUE as YAML (repeatable)")
+    sp.add_argument("--group", action="append", default=[], metavar="LABEL=A,B,...",
+                    help="summarise controllers of the call together (e.g. the training seeds of one "
+                         "configuration): mean, spread and range over them (repeatable)")
     sp.add_argument("--json", help="write the results as JSON")
+    sp.add_argument("--markdown", help="write the results as markdown tables (per controller, then the groups)")
     sp.add_argument("--plot", help="write figures into this folder")
     sp.add_argument("--quiet", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_evaluate)
@@ -72,13 +76,16 @@ def _fail(command: str, exc: Exception) -> int:
 
 def cmd_evaluate(args) -> int:
     from pcenv.evaluation import evaluate, format_table, public
+    from pcenv.evaluation.groups import format_groups, group_rows, parse_groups
     from pcenv.io import atomic_write_text
 
     try:
         if not args.controller:
             raise ValueError("--controller: give at least one (passive, pid, skyhook, repetitive or a policy .zip)")
-        if args.json:
-            Path(args.json).resolve().parent.mkdir(parents=True, exist_ok=True)
+        groups = parse_groups(args.group, list(dict.fromkeys(args.controller)))  # checked before the runs
+        for out in (args.json, args.markdown):
+            if out:
+                Path(out).resolve().parent.mkdir(parents=True, exist_ok=True)
         result = evaluate(args.env, args.controller, _speeds(args.speeds), args.episodes, args.seed,
                           _kwargs(args.env_kwarg, "--env-kwarg"), progress=not args.quiet,
                           keep_traces=bool(args.plot))
@@ -86,16 +93,41 @@ def cmd_evaluate(args) -> int:
         if args.debug:
             raise
         return _fail("evaluate", exc)
+    if groups:
+        result["groups"] = group_rows(result, groups)
     print(format_table(result))
+    if groups:
+        print()
+        print(format_groups(result["groups"]))
     if args.json:
         atomic_write_text(args.json, json.dumps(public(result), indent=2))
         print(f"wrote {args.json}")
+    if args.markdown:
+        atomic_write_text(args.markdown, markdown_tables(result))
+        print(f"wrote {args.markdown}")
     if args.plot:
         from pcenv.evaluation.plots import plot_evaluation
 
         paths = plot_evaluation(result, args.plot)
         print(f"wrote {len(paths)} figures into {args.plot}")
     return 0
+
+
+def markdown_tables(result: dict) -> str:
+    """Per pantograph the per-controller table, then the groups' table (if any)."""
+    from pcenv.evaluation.groups import format_groups_markdown
+    from pcenv.evaluation.protocol import format_markdown
+
+    pans = sorted({r["pantograph"] for r in result["results"]})
+    parts = [f"{result['env']}, episode seeds {result['episode_seeds']} per speed"]
+    for p in pans:
+        if len(pans) > 1:
+            parts.append(f"pantograph {p}")
+        parts.append(format_markdown(result, pantograph=p))
+        if result.get("groups"):
+            parts.append("std reduction against passive over the members of each group: mean ± spread [min, max]")
+            parts.append(format_groups_markdown(result["groups"], pantograph=p))
+    return "\n\n".join(parts) + "\n"
 
 
 def cmd_tune(args) -> int:

@@ -260,6 +260,14 @@ def public(result: dict) -> dict:
     return {k: v for k, v in result.items() if not k.startswith("_")}
 
 
+def _short(name: str) -> str:
+    """A policy file by its folder and name (seed0/final_model.zip), a controller by its name."""
+    if not name.endswith(".zip"):
+        return name
+    p = Path(name)
+    return f"{p.parent.name}/{p.name}" if p.parent.name else p.name
+
+
 def format_markdown(result: dict, pantograph: int = 0) -> str:
     """A markdown table of one pantograph's rows: std per speed and its reduction, mean force, loss,
     and the reduction averaged over the speeds."""
@@ -277,6 +285,6 @@ def format_markdown(result: dict, pantograph: int = 0) -> str:
         ref = next((r for r in rows if r["controller"] == "passive" and r["speed_kmh"] == 350.0), None)
         extra = (f"{at['mean_N']:.1f} ({ref['mean_N']:.1f}) | {at['loss_pct']:.3f} | {at['actuator_rms_N']:.1f}"
                  if at is not None and ref is not None else "- | - | -")
-        label = Path(name).name if name.endswith(".zip") else name
+        label = _short(name)
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {mean_red:+.1f} | {extra} |")
     return "\n".join(lines)
