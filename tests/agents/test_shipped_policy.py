@@ -1,4 +1,4 @@
-"""The shipped Pantograph-v0 policy beats passive on held-out episodes (the protocol's test seeds)."""
+"""The shipped Pantograph-v0 policies beat passive on held-out episodes (the protocol's test seeds)."""
 
 from pathlib import Path
 
@@ -8,14 +8,30 @@ pytest.importorskip("stable_baselines3")
 
 from pcenv.evaluation import evaluate  # noqa: E402
 
-SHIPPED = Path(__file__).resolve().parents[2] / "agents" / "policies" / "pantograph-v0-head-sac-seed0" / "final_model.zip"
+POLICIES = Path(__file__).resolve().parents[2] / "agents" / "policies"
+SHIPPED = POLICIES / "pantograph-v0-head-residual-sac" / "seed0" / "final_model.zip"
+PLAIN_SAC = POLICIES / "pantograph-v0-head-sac-seed0" / "final_model.zip"
 
 
-def test_shipped_pantograph_policy_cuts_the_std_by_a_fifth_at_350_kmh():
-    res = evaluate(None, [str(SHIPPED)], speeds_kmh=(350.0,), episodes=2, progress=False)
+def _rows(res, name):
+    return next(r for r in res["results"] if r["controller"] == name)
+
+
+def test_shipped_pantograph_policy_cuts_the_std_by_a_fifth_and_beats_its_controller_at_350_kmh():
+    """The residual policy on the span-periodic feedforward: at least 20 % below passive's std (the
+    issue's test) and below the feedforward's alone on the same two episodes (the learned part helps)."""
+    res = evaluate(None, [str(SHIPPED), "repetitive"], speeds_kmh=(350.0,), episodes=2, progress=False)
     assert res["env"] == "pcenv/Pantograph-v0"
     assert res["env_kwargs"]["actuator"]["location"] == "head"  # from the policy file, not given here
-    row = next(r for r in res["results"] if r["controller"] == str(SHIPPED))
-    passive = next(r for r in res["results"] if r["controller"] == "passive")
+    row, passive, ctl = _rows(res, str(SHIPPED)), _rows(res, "passive"), _rows(res, "repetitive")
+    assert row["std_reduction_pct"] >= 20.0, row
+    assert row["loss_pct"] <= passive["loss_pct"]
+    assert row["std_N"] < ctl["std_N"], (row, ctl)
+    assert abs(row["mean_N"] / passive["mean_N"] - 1.0) <= 0.05, (row["mean_N"], passive["mean_N"])
+
+
+def test_plain_sac_policy_cuts_the_std_by_a_fifth_at_350_kmh():
+    res = evaluate(None, [str(PLAIN_SAC)], speeds_kmh=(350.0,), episodes=2, progress=False)
+    row, passive = _rows(res, str(PLAIN_SAC)), _rows(res, "passive")
     assert row["std_reduction_pct"] >= 20.0, row
     assert row["loss_pct"] <= passive["loss_pct"]
