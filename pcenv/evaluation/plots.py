@@ -28,7 +28,10 @@ def _save(fig, path, dpi: int = 110) -> Path:
 
 
 def _label(name: str) -> str:
-    return Path(name).stem if name.endswith(".zip") else name
+    """A policy file by its folder and stem (seed0/final_model: seeds of one run name stay apart)."""
+    from pcenv.evaluation.protocol import short_name
+
+    return short_name(name)[:-4] if name.endswith(".zip") else name
 
 
 def plot_evaluation(result: dict, out_dir: str | Path) -> list[Path]:
@@ -87,7 +90,7 @@ def plot_evaluation(result: dict, out_dir: str | Path) -> list[Path]:
         written.append(path)
     # learning curves of the policies whose run folder is at hand (progress.csv)
     for name, run in (result.get("_runs") or {}).items():
-        path = learning_curve(run, out / f"learning_{_label(name)}.png") if run is not None else None
+        path = learning_curve(run, out / f"learning_{_label(name).replace('/', '_')}.png") if run is not None else None
         if path is not None:
             written.append(path)
     return written

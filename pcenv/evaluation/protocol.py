@@ -260,7 +260,7 @@ def public(result: dict) -> dict:
     return {k: v for k, v in result.items() if not k.startswith("_")}
 
 
-def _short(name: str) -> str:
+def short_name(name: str) -> str:
     """A policy file by its folder and name (seed0/final_model.zip), a controller by its name."""
     if not name.endswith(".zip"):
         return name
@@ -285,6 +285,6 @@ def format_markdown(result: dict, pantograph: int = 0) -> str:
         ref = next((r for r in rows if r["controller"] == "passive" and r["speed_kmh"] == 350.0), None)
         extra = (f"{at['mean_N']:.1f} ({ref['mean_N']:.1f}) | {at['loss_pct']:.3f} | {at['actuator_rms_N']:.1f}"
                  if at is not None and ref is not None else "- | - | -")
-        label = _short(name)
+        label = short_name(name)
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {mean_red:+.1f} | {extra} |")
     return "\n".join(lines)

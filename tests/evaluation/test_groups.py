@@ -83,3 +83,12 @@ def test_cli_writes_the_groups(tmp_path):
     assert "over the members of each group" in out.stdout
     md = (tmp_path / "r.md").read_text()
     assert "| pid |" in md and "| fb (2) |" in md and f"{g['std_reduction_pct_mean']:+.1f} ±" in md
+
+
+def test_figure_labels_keep_seeds_of_one_run_name_apart():
+    from pcenv.evaluation.plots import _label
+    from pcenv.evaluation.protocol import short_name
+
+    assert _label("agents/policies/x/seed0/final_model.zip") == "seed0/final_model"
+    assert _label("final_model.zip") == "final_model" and _label("repetitive") == "repetitive"
+    assert short_name("a/seed1/final_model.zip") == "seed1/final_model.zip"
