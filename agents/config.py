@@ -20,7 +20,7 @@ from pathlib import Path
 
 import yaml
 
-from pcenv.errors import ConfigError
+from pcenv.errors import ConfigError, first_line
 from pcenv.evaluation.protocol import EVAL_SEED, TEST_SEED
 
 ALGOS = ("ppo", "sac", "td3")
@@ -369,7 +369,7 @@ def check_env_kwargs(env_id: str, kwargs: dict, key: str, where: str) -> dict:
 
             env = gym.make(env_id, **kwargs)
     except (ValueError, TypeError, KeyError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        msg = first_line(exc)
         raise InputError(key, f"{key} (in {where}): {msg}") from None
     try:
         return describe_env(env)

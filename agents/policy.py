@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pcenv.errors import ConfigError
+from pcenv.errors import ConfigError, first_line
 
 POLICY_MEMBER = "pcenv.json"
 FORMAT = "pcenv-policy"
@@ -233,7 +233,7 @@ class PolicyController:
         try:
             self._composer = ResidualComposer(self.residual, env)
         except (ValueError, TypeError, KeyError, AttributeError) as exc:
-            msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            msg = first_line(exc)
             raise PolicyFileError(f"policy {self.name}: its {self.residual.get('controller')!r} controller cannot "
                                   f"be built from the file's residual.params ({msg})", path="residual") from None
 
@@ -269,7 +269,7 @@ class PolicyController:
         try:
             train_env = make_env(self.env_id, self.env_kwargs)
         except (ValueError, TypeError, KeyError) as exc:
-            msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            msg = first_line(exc)
             raise PolicyFileError(f"policy {label}: its training environment {self.env_id} with env_kwargs "
                                   f"{self.env_kwargs} cannot be built here ({msg})", path="env") from None
         try:
@@ -369,7 +369,7 @@ def load_policy(path: str | Path, device: str = "cpu") -> PolicyController:
     try:
         model = cls.load(str(path), device=device)
     except Exception as exc:  # noqa: BLE001  (torch, pickle and zip errors of a damaged file)
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        msg = first_line(exc)
         raise PolicyFileError(f"policy file {path}: cannot load the {meta['algo']} model ({msg})",
                               value=str(path)) from None
     got = tuple(model.observation_space.shape)

@@ -22,6 +22,8 @@ import functools
 
 import numpy as np
 
+from pcenv.errors import first_line
+
 RESIDUAL_KEYS = ("controller", "scale", "params")
 # Controllers a residual policy can sit on: those fully defined by their stored gains. The LQG is not:
 # its Kalman filter is designed from the environment's sensor noise when it is built.
@@ -82,7 +84,7 @@ def resolve_residual(spec: dict | None, env, where: str = "") -> dict | None:
     try:
         ctl = make_controller(spec["controller"], env, params=params, tuned=not every <= set(params))
     except (ValueError, TypeError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        msg = first_line(exc)
         raise _error("residual.params", params, msg, where) from None
     return {**spec, "params": controller_params(ctl)}
 

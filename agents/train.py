@@ -30,7 +30,7 @@ from pathlib import Path
 
 import yaml
 
-from pcenv.errors import ConfigError
+from pcenv.errors import ConfigError, first_line
 from pcenv.evaluation.protocol import EVAL_SEED
 from pcenv.io import atomic_write_bytes, atomic_write_text
 
@@ -351,7 +351,7 @@ def _session(config, env_info, run_dir: Path, ckpt: Path | None, steps: int, log
             try:
                 model = cls(hp["policy"], venv, seed=seed, device="cpu", verbose=0, **kwargs)
             except (ValueError, TypeError, AssertionError) as exc:
-                msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                msg = first_line(exc)
                 raise InputError("hyperparams", f"{algo.upper()} refused the hyperparameters of "
                                  f"{config['hyperparams_file']}: {msg}") from None
             log(f"pcenv train: {algo} on {env_id}, seed {seed}, {hp['n_timesteps']} steps, run folder {run_dir}")

@@ -35,3 +35,10 @@ class SimulationError(PcenvError, RuntimeError):
             if time_s is not None:
                 where += f" (t = {time_s:.6f} s)"
         super().__init__(f"simulation stopped{where}: {message}")
+
+
+def first_line(exc: BaseException) -> str:
+    """The first line of an exception's message, or its type's name when the message is empty
+    (what one-line error reports quote of an error raised by other code)."""
+    text = str(exc)
+    return text.splitlines()[0] if text else type(exc).__name__
