@@ -58,16 +58,14 @@ def _run_one(name: str, scenario: str, overrides: list[str], solver: str, refere
     try:
         if cache_dir:
             os.environ["PCENV_CACHE_DIR"] = cache_dir
-        from pcenv.simulate import build_system, modal_options
-        from pcenv.solver.modal import ModalStepper
-        from pcenv.solver.reference import ReferenceStepper
+        from pcenv.solver.build import build_system, make_stepper
 
         s = load_scenario(scenario, list(overrides) + [f"solver.kind={solver}"])
         out = {"case": name, "solver": solver}
         t0 = time.perf_counter()
         system = build_system(s)
+        st = make_stepper(system, s.solver)
         if solver == "modal":
-            st = ModalStepper(system, s.solver.dt_s, s.solver.hht_alpha, **modal_options(s.solver))
             out["setup_s"] = time.perf_counter() - t0
             out["modes"] = st.model.n_modes
             out["modal_cache_hit"] = st.cache_hit
@@ -79,7 +77,6 @@ def _run_one(name: str, scenario: str, overrides: list[str], solver: str, refere
             out["repeats"] = MODAL_REPEATS
             out["missed_slack"] = st.missed_slack
         else:
-            st = ReferenceStepper(system, s.solver.dt_s, s.solver.hht_alpha)
             out["setup_s"] = time.perf_counter() - t0
             for _ in range(20):
                 st.step()

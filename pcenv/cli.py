@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from pathlib import Path
 
@@ -38,7 +39,7 @@ def format_summary(summary: dict) -> str:
 
 def cmd_simulate(args) -> int:
     from pcenv.config import load_scenario
-    from pcenv.simulate import simulate
+    from pcenv.simulation import simulate
 
     s = load_scenario(args.scenario, args.set)
     out = _ensure_out_dir(args.out or f"runs/{s.name}")
@@ -66,7 +67,7 @@ def cmd_validate(args) -> int:
 def cmd_demo(args) -> int:
     """Main job: simulate the EN 50318 case at 250 km/h and evaluate it against the standard."""
     from pcenv.config import load_scenario
-    from pcenv.simulate import simulate
+    from pcenv.simulation import simulate
     from pcenv.validation import compare, format_table
 
     s = load_scenario("en50318", args.set)
@@ -348,6 +349,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if argv is None:  # a real process, not a call from Python code
         signal.signal(signal.SIGTERM, _terminate)
+    from pcenv.notice import LOGGER
+
+    level = LOGGER.level
+    if getattr(args, "quiet", False):  # no first-run notices either (pcenv/notice.py)
+        LOGGER.setLevel(logging.WARNING)
     try:
         return args.func(args)
     except PcenvError as exc:
@@ -358,6 +364,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"pcenv {args.command}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        LOGGER.setLevel(level)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ def compare(summary: dict, speed_key: str) -> dict:
 
 def validate(speeds: Iterable[str] = ("250", "300"), overrides: Iterable[str] = (), progress: bool = False):
     """Run the bundled ``en50318`` scenario at each speed; returns the validation JSON dict."""
-    from pcenv.simulate import simulate
+    from pcenv.simulation import simulate
 
     cases = {}
     for key in speeds:

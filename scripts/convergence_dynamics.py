@@ -6,7 +6,7 @@ Usage: .venv/bin/python scripts/convergence_dynamics.py [speed_kmh]  -> a Markdo
 import sys
 
 from pcenv.config import load_scenario
-from pcenv.simulate import simulate
+from pcenv.simulation import simulate
 
 speed = sys.argv[1] if len(sys.argv) > 1 else "250"
 cases = [(0.5, 0.001), (0.5, 0.0005), (0.25, 0.0005), (0.25, 0.00025), (0.125, 0.00025)]

@@ -4,7 +4,7 @@ Usage: .venv/bin/python scripts/convergence_hybrid.py -> a Markdown table on std
 """
 
 from pcenv.config import load_scenario
-from pcenv.simulate import simulate
+from pcenv.simulation import simulate
 
 BASE = ["catenary.mesh.element_length_m=0.5", "end_m=250", "section_m=[100, 240]"]
 cases = [(0.001, 12), (0.0005, 12), (0.00025, 12), (0.0005, 6), (0.0005, 24)]

@@ -33,7 +33,7 @@ def run(args: list[str]) -> None:
     import time
 
     from pcenv.config import load_scenario
-    from pcenv.simulate import build_system, modal_options
+    from pcenv.simulation import build_system, modal_options
     from pcenv.solver import modal_kernel
     from pcenv.solver.modal import ModalStepper
 

@@ -10,6 +10,6 @@ QUICK = ["catenary.mesh.element_length_m=0.5", "solver.dt_s=0.001"]
 
 @pytest.fixture(scope="session")
 def quick_en50318_250():
-    from pcenv.simulate import simulate
+    from pcenv.simulation import simulate
 
     return simulate(load_scenario("en50318", QUICK))

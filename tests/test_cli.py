@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from pcenv.cli import main
+from pcenv.notice import strip_notices
 from tests.conftest import QUICK
 
 SUMMARY_STATS = {"mean_N", "std_N", "stat_max_N", "stat_min_N", "max_N", "min_N", "loss_pct"}
@@ -46,7 +47,7 @@ def test_bad_input_is_one_line_and_exit_2(argv, needle):
     proc = subprocess.run([sys.executable, "-m", "pcenv.cli", *argv], capture_output=True, text=True)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
-    lines = proc.stderr.strip().splitlines()
+    lines = strip_notices(proc.stderr).strip().splitlines()
     assert len(lines) == 1 and needle in lines[0]
 
 
@@ -78,5 +79,5 @@ def test_python_m_pcenv_is_the_pcenv_command():
     bad = subprocess.run([sys.executable, "-m", "pcenv", "simulate", "no-such-scenario", "--quiet"],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2
-    lines = bad.stderr.strip().splitlines()
+    lines = strip_notices(bad.stderr).strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("pcenv simulate: error:") and "no-such-scenario" in lines[0]

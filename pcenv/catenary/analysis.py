@@ -13,8 +13,8 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from pcenv.catenary.model import CatenaryModel
-from pcenv.solver.active_set import solve_active_set
-from pcenv.solver.linalg import SPDFactor
+from pcenv.numerics.active_set import solve_active_set
+from pcenv.numerics.linalg import SPDFactor
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
-"""The wires' element matrices: the shared beam and bar elements of :mod:`pcenv.beam`."""
+"""The wires' element matrices: the shared beam and bar elements of :mod:`pcenv.numerics.beam`."""
 
-from pcenv.beam import (  # noqa: F401
+from pcenv.numerics.beam import (  # noqa: F401
     bar_mass,
     bar_stiffness,
     bending_stiffness,

@@ -1,9 +1,15 @@
-"""Find bundled YAML configs by name, resolve references, apply overrides, validate."""
+"""Find bundled YAML configs by name, resolve references, apply overrides, validate.
+
+The bundled configurations are package data (``pcenv/configs/<kind>/NAME.yaml``), read through
+:mod:`importlib.resources`, so an installed wheel finds them as a checkout does. Reproduction studies
+sit in their own folder (``pcenv/configs/studies``); they are not scenarios.
+"""
 
 from __future__ import annotations
 
 import copy
-import re
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -11,33 +17,26 @@ import yaml
 
 from pcenv.config.loader import _yaml_errors, apply_override, convert, from_dict, parse_override
 from pcenv.config.schema import CatenaryParams, PantographParams, ScenarioParams
+from pcenv.config.strip import StripParams
 from pcenv.errors import ConfigError
 
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs"
-KINDS = {"catenary": "catenaries", "pantograph": "pantographs", "scenario": "scenarios", "strip": "strips"}
+CONFIG_DIR: Traversable = resources.files("pcenv") / "configs"
+KINDS = {"catenary": "catenaries", "pantograph": "pantographs", "scenario": "scenarios", "strip": "strips",
+         "study": "studies"}
+
+
+def bundled_file(kind: str, name: str) -> Traversable:
+    """The bundled config ``name`` of one kind (it may not exist: check ``is_file()``)."""
+    return CONFIG_DIR / KINDS[kind] / f"{name}.yaml"
 
 
 def available(kind: str) -> list[str]:
-    """Names of the bundled configs of one kind (catenary, pantograph, scenario).
-
-    ``configs/scenarios/`` also holds the reproduction studies (files with a top-level ``study:``
-    key, run by ``pcenv reproduce``); they are not scenarios and are not listed here."""
+    """Names of the bundled configs of one kind (catenary, pantograph, scenario, strip, study)."""
     folder = CONFIG_DIR / KINDS[kind]
-    names = sorted(p.stem for p in folder.glob("*.yaml"))
-    if kind == "scenario":
-        names = [n for n in names if not is_study_file(folder / f"{n}.yaml")]
-    return names
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml") and p.is_file())
 
 
-def is_study_file(path: Path) -> bool:
-    """True for a YAML file whose top level has a ``study`` key (a reproduction study)."""
-    try:
-        return bool(re.search(r"^study\s*:", path.read_text(encoding="utf-8"), flags=re.MULTILINE))
-    except (OSError, UnicodeDecodeError):
-        return False
-
-
-def _read_yaml(path: Path, what: str) -> dict:
+def _read_yaml(path: Path | Traversable, what: str) -> dict:
     try:
         text = path.read_text(encoding="utf-8")
     except UnicodeDecodeError:
@@ -55,7 +54,7 @@ def _read_yaml(path: Path, what: str) -> dict:
     return data
 
 
-def _is_file(p: Path) -> bool:
+def _is_file(p: Path | Traversable) -> bool:
     try:
         return p.is_file()
     except (OSError, ValueError):  # a name too long for the file system, a NUL byte
@@ -70,12 +69,12 @@ def load_raw(kind: str, ref: str, path: str | None = None) -> dict:
         if not _is_file(candidate):
             raise ConfigError(what, ref, "no such file")
         return _read_yaml(candidate, what)
-    bundled = CONFIG_DIR / KINDS[kind] / f"{ref}.yaml"
+    bundled = bundled_file(kind, ref)
     if "/" in ref or not _is_file(bundled):
+        if kind == "scenario" and "/" not in ref and _is_file(bundled_file("study", ref)):
+            raise ConfigError(what, ref, f"is a reproduction study, not a scenario: run it with "
+                                         f"`pcenv reproduce --study {ref}`; scenarios are {available(kind)}")
         raise ConfigError(what, ref, f"unknown {kind}; bundled ones are {available(kind)}, or give a .yaml path")
-    if kind == "scenario" and is_study_file(bundled):
-        raise ConfigError(what, ref, f"is a reproduction study, not a scenario: run it with "
-                                     f"`pcenv reproduce --study {ref}`; scenarios are {available(kind)}")
     return _read_yaml(bundled, what)
 
 
@@ -142,3 +141,9 @@ def load_pantograph(ref: str | dict, overrides: Iterable[str] = ()) -> Pantograp
     for text in overrides:
         apply_override(data, *parse_override(text))
     return convert(PantographParams, data, "")
+
+
+def load_strip(ref: str | dict = "seed-strip") -> StripParams:
+    """A validated strip from a bundled name (``pcenv/configs/strips/NAME.yaml``), a YAML path or a dict."""
+    data = copy.deepcopy(ref) if isinstance(ref, dict) else load_raw("strip", ref)
+    return from_dict(StripParams, data, "")

@@ -11,16 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+from pcenv.config.strip import StripParams, _nonneg, _pos
 from pcenv.errors import ConfigError
-from pcenv.pantograph.strip import StripParams
-
-
-def _pos(unit: str, **extra) -> dict:
-    return {"gt": 0.0, "unit": unit, **extra}
-
-
-def _nonneg(unit: str, **extra) -> dict:
-    return {"ge": 0.0, "unit": unit, **extra}
 
 
 @dataclass(frozen=True)

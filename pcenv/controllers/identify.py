@@ -13,6 +13,16 @@ from __future__ import annotations
 
 import numpy as np
 
+TUNE_SPEEDS_KMH = (270.0, 330.0, 390.0)
+TUNE_SPEEDS_BY_ENV = {"pcenv/PantographLite-v0": (210.0, 260.0, 310.0)}  # its training range: 200-320 km/h
+
+
+def tune_speeds(env_id: str) -> tuple[float, ...]:
+    """Tuning (and identification) speeds of an environment id (km/h): inside its training range,
+    none a test speed."""
+    return TUNE_SPEEDS_BY_ENV.get(env_id, TUNE_SPEEDS_KMH)
+
+
 DEFAULT_FREQUENCIES_HZ = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0,
                           16.0, 18.0, 20.0, 22.0, 25.0)
 

@@ -80,8 +80,7 @@ def identified_response(env) -> dict:
     (the commands are open loop). Costs six episodes per speed."""
     import numpy as np
 
-    from pcenv.controllers.identify import DEFAULT_FREQUENCIES_HZ, identify_response
-    from pcenv.controllers.tuning import tune_speeds
+    from pcenv.controllers.identify import DEFAULT_FREQUENCIES_HZ, identify_response, tune_speeds
 
     G = np.mean([identify_response(env, v, seed=0) for v in tune_speeds(env_key(env)[0])], axis=0)
     return {"response_hz": list(DEFAULT_FREQUENCIES_HZ), "response_re": G.real.tolist(), "response_im": G.imag.tolist()}

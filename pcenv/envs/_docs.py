@@ -48,7 +48,7 @@ ARGUMENTS = {
     "overrides": "list of scenario overrides \"dotted.key=value\" applied last (speed_kmh, end_m and "
                  "pantograph_offsets_m have their own arguments)",
     "max_cached_systems": "coupled systems kept per environment (one per tension scale)",
-    "stepper_factory": "None (the modal solver) or factory(system, dt_s, hht_alpha) -> stepper "
+    "stepper_factory": "None (the solver of `solver.kind`: modal unless an override names another) or factory(system, dt_s, hht_alpha) -> stepper "
                        "(pcenv.envs.stepper)",
     "render_mode": "None, `rgb_array` or `human`",
 }
@@ -64,7 +64,7 @@ DESCRIPTIONS = {
         "Two pantographs 200 m apart on the seed catenary lengthened to 17 spans (850 m) at 350 km/h, "
         "one action each. The trailing pantograph meets the wave the leading one leaves in the wire. "
         "Both are judged on the six spans 300-600 m (the seed paper's Fig. 16 study, "
-        "configs/scenarios/seed-double.yaml); `n_spans=10` gives the paper's 500 m line and its one-span "
+        "configs/studies/seed-double.yaml); `n_spans=10` gives the paper's 500 m line and its one-span "
         "section 240-295 m."),
     "pcenv/PantographLite-v0": (
         "The EN 50318 reference case for quick experiments: the planar 10 x 60 m catenary with the "
@@ -83,8 +83,9 @@ use 0.25 m; 0.5 m agrees within 0.3 % in contact-force standard deviation on en5
 is the modal one (catenary modes to 250 Hz stepped in closed form, plus residual flexibility;
 pantographs by HHT-alpha), agreeing with the full-model reference integrator at 0.5 ms within
 0.5 % in the contact-force statistics (docs/benchmarks.md);
-`stepper_factory=pcenv.envs.stepper.reference_stepper` selects the reference integrator (use
-`dt_s=0.0005` with it).
+`overrides=["solver.kind=reference"]` (or `stepper_factory=pcenv.envs.stepper.reference_stepper`)
+selects the reference integrator (use `dt_s=0.0005` with it); other `solver.*` overrides (the
+modal cut-off, the dropper window, ...) apply as in `pcenv simulate`.
 
 ## Action Space
 

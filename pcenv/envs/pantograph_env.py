@@ -31,9 +31,11 @@ from pcenv.envs.observation import (
 )
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
 from pcenv.envs.reward import reward_weights as _reward_weights
-from pcenv.envs.stepper import modal_stepper, reference_stepper
+from pcenv.envs.stepper import reference_stepper
 from pcenv.envs.surface import SEED_MAX, draw_surface, episode_profile, parse_surface
+from pcenv.envs.presets import load_presets
 from pcenv.envs.systems import build_env_system
+from pcenv.solver.build import make_stepper
 from pcenv.errors import SimulationError
 from pcenv.metrics import force_statistics
 from pcenv.pantograph import Pantograph, build_pantograph
@@ -48,7 +50,7 @@ _LAYOUTS = {
     ("seed", 10, 50.0, (0.0,)): (25.0, (100.0, 400.0)),
     ("cn350", 10, 50.0, (0.0,)): (25.0, (100.0, 400.0)),
     ("en50318", 10, 60.0, (0.0,)): (30.0, (240.0, 360.0)),
-    # configs/scenarios/seed-double.yaml (the seed paper's Fig. 16): six spans for both pantographs
+    # configs/studies/seed-double.yaml (the seed paper's Fig. 16): six spans for both pantographs
     ("seed", 17, 50.0, (0.0, 200.0)): (225.0, (300.0, 600.0)),
 }
 
@@ -253,7 +255,7 @@ class PantographEnv(gym.Env):
         self.max_cached_systems = _integer("max_cached_systems", max_cached_systems, 1)
         if stepper_factory is not None and not callable(stepper_factory):
             raise _bad("stepper_factory", stepper_factory, "must be None (the modal solver) or a callable")
-        self.stepper_factory = stepper_factory or modal_stepper
+        self.stepper_factory = stepper_factory  # None: the solver the scenario names (solver.kind), its settings
         if overrides is None:
             overrides = ()
         if not isinstance(overrides, (list, tuple)) or not all(isinstance(o, str) for o in overrides):
@@ -373,7 +375,7 @@ class PantographEnv(gym.Env):
         """The :class:`~pcenv.config.schema.IrregularityParams` of the current (or just finished)
         episode: the scenario's, plus what ``surface_irregularity`` drew for it.
         ``dataclasses.replace(env.scenario, irregularity=env.episode_irregularity)`` is the
-        scenario ``pcenv.simulate`` runs the same episode of (with action 0)."""
+        scenario ``pcenv.simulation`` runs the same episode of (with action 0)."""
         self._resume()
         ep = self._ep
         if ep is None or isinstance(ep, _Finished):
@@ -484,7 +486,9 @@ class PantographEnv(gym.Env):
         if entry is None:
             sc = self._scenario_at(tension)
             system = build_env_system(sc, speed, uplift, surface)
-            entry = _Entry(system, self.stepper_factory(system, self.dt_s, self.hht_alpha), uplift, surface)
+            stepper = (make_stepper(system, sc.solver) if self.stepper_factory is None
+                       else self.stepper_factory(system, self.dt_s, self.hht_alpha))
+            entry = _Entry(system, stepper, uplift, surface)
             entry.pans = self._pans(system)
             entry.mass = np.concatenate([p.mass for p in entry.pans])
             entry.flat = all(type(pg).contact_geometry is Pantograph.contact_geometry for pg in system.pantographs)
@@ -870,7 +874,6 @@ class _Finished:
 
 class DoublePantographEnv(PantographEnv):
     __doc__ = None
-    _DEFAULTS = {"n_pantographs": 2, "n_spans": 17}
     _TITLE = "pcenv/DoublePantograph-v0"
 
     def __init__(self, **kwargs):
@@ -879,11 +882,16 @@ class DoublePantographEnv(PantographEnv):
 
 class PantographLiteEnv(PantographEnv):
     __doc__ = None
-    _DEFAULTS = {"catenary": "en50318", "pantograph_model": "lumped", "speed_kmh": 250.0}
     _TITLE = "pcenv/PantographLite-v0"
 
     def __init__(self, **kwargs):
         super().__init__(**{**self._DEFAULTS, **kwargs})
 
 
+_PRESETS = load_presets([c._TITLE for c in (PantographEnv, DoublePantographEnv, PantographLiteEnv)],
+                        PantographEnv.__init__)
+if _PRESETS[PantographEnv._TITLE]:  # its defaults are its signature's (the base class applies no preset)
+    raise ValueError(f"presets: {PantographEnv._TITLE} must be empty; change PantographEnv's defaults instead")
+for _cls in (DoublePantographEnv, PantographLiteEnv):
+    _cls._DEFAULTS = _PRESETS[_cls._TITLE]
 _docs.document(PantographEnv, DoublePantographEnv, PantographLiteEnv)

@@ -1,4 +1,9 @@
-"""Side view of the wires around each pantograph and the recent contact force (matplotlib, lazy)."""
+"""Side view of the wires around each pantograph and the recent contact force (matplotlib, lazy).
+
+The messenger wire is drawn where the stepper can read its displacements (the reference solver);
+the modal solver keeps mode shapes for the contact wire only, so under it the view has two panels
+(contact wire, contact force) rather than an empty messenger panel.
+"""
 
 from __future__ import annotations
 
@@ -20,6 +25,7 @@ class WireView:
         self.mw_h = np.array([cat.static.upper_height_m[("mw", i)] for i in range(len(self.x))])
         self.mw_dof = np.array([cat.free_index(("mw", i), "v") for i in range(len(self.x))])
         self.n_p = len(system.pantographs)
+        self.messenger_shown = None  # known after the first frame
         self.fig = None
 
     def _heights(self, u: np.ndarray, h: np.ndarray, dofs: np.ndarray) -> np.ndarray:
@@ -49,14 +55,18 @@ class WireView:
         fig.clf()
         cw = self._heights(u, self.cw_h, self.cw_dof)
         mw = self._heights(u, self.mw_h, self.mw_dof)
-        axes = fig.subplots(3, self.n_p, squeeze=False, sharex="col")
+        self.messenger_shown = bool(np.isfinite(mw).all())
+        rows = 3 if self.messenger_shown else 2
+        axes = fig.subplots(rows, self.n_p, squeeze=False, sharex="col")
         for p in range(self.n_p):
             xp = float(positions_m[p])
             sel = (self.x >= xp - WINDOW_M) & (self.x <= xp + WINDOW_M)
-            a_m, a_c, a_f = axes[0, p], axes[1, p], axes[2, p]
-            a_m.plot(self.x[sel], mw[sel], color="tab:gray", lw=1.2)
-            a_m.set_ylabel("messenger (m)")
-            a_m.set_title(f"pantograph {p}: x = {xp:.1f} m, t = {t_s:.3f} s", fontsize=9)
+            a_c, a_f = axes[rows - 2, p], axes[rows - 1, p]
+            if self.messenger_shown:
+                a_m = axes[0, p]
+                a_m.plot(self.x[sel], mw[sel], color="tab:gray", lw=1.2)
+                a_m.set_ylabel("messenger (m)")
+            axes[0, p].set_title(f"pantograph {p}: x = {xp:.1f} m, t = {t_s:.3f} s", fontsize=9)
             a_c.plot(self.x[sel], cw[sel], color="tab:brown", lw=1.5)
             y_here = float(np.interp(xp, self.x, cw))
             a_c.plot([xp, xp], [y_here - 0.05, y_here], color="tab:blue", lw=3)

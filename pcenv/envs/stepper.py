@@ -1,4 +1,8 @@
-"""Stepper factories: the one place where the environments choose a time integrator.
+"""Stepper factories: custom time integrators for the environments (``stepper_factory``).
+
+By default an environment steps with the solver its scenario names (``solver.kind``, modal unless
+an override says otherwise), built by :func:`pcenv.solver.build.make_stepper` with the scenario's
+solver settings, as :func:`pcenv.simulate` does; a factory replaces that.
 
 A factory is ``factory(system, dt_s, hht_alpha) -> stepper``; the stepper must offer
 ``reset(speed_kmh=None)`` (back to t = 0; a speed other than the system's re-solves the static

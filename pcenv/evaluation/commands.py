@@ -131,7 +131,7 @@ def markdown_tables(result: dict) -> str:
 
 
 def cmd_tune(args) -> int:
-    from pcenv.controllers.tuning import tune
+    from pcenv.evaluation.tuning import tune
 
     try:
         entry, path = tune(args.env, args.controller, _kwargs(args.env_kwarg, "--env-kwarg"), args.episodes,

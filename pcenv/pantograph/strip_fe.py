@@ -19,11 +19,10 @@ section); the offset of the contact surface is kinematics, handled by the caller
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from pcenv import beam as el
+from pcenv.numerics import beam as el
+from pcenv.numerics.beam import SectionProps  # noqa: F401 (the element routines take it)
 
 DOF_PER_NODE = 6
 UX, UY, UZ, RX, RY, RZ = range(6)
@@ -33,20 +32,6 @@ _VERTICAL = (np.array([UY, RX, 6 + UY, 6 + RX]), np.array([1.0, -1.0, 1.0, -1.0]
 _LONGITUDINAL = (np.array([UX, RY, 6 + UX, 6 + RY]), np.array([1.0, 1.0, 1.0, 1.0]))
 _AXIAL = np.array([UZ, 6 + UZ])
 _TORSION = np.array([RZ, 6 + RZ])
-
-
-@dataclass(frozen=True)
-class SectionProps:
-    """Beam properties of one element (SI): the products the element matrices need."""
-
-    EA_N: float
-    EIv_Nm2: float  # vertical bending (about X)
-    EIl_Nm2: float  # longitudinal bending (about Y)
-    GJ_Nm2: float  # torsion about Z
-    m_kg_m: float  # mass per length rho A
-    rIv_kgm: float  # rotary inertia per length rho I_v (kg m)
-    rIl_kgm: float  # rotary inertia per length rho I_l
-    rIp_kgm: float  # torsional inertia per length rho I_p
 
 
 # The strip's beam uses the same Hermite and bar element matrices as the catenary's wires.
@@ -103,16 +88,9 @@ def element_strain_parts(p: SectionProps, L: float) -> dict[str, np.ndarray]:
     return parts
 
 
-def hermite(xi: float, L: float) -> np.ndarray:
-    """Cubic Hermite shape functions at xi in [0, 1] for (w1, w1', w2, w2')."""
-    x2, x3 = xi * xi, xi * xi * xi
-    return np.array([1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)])
-
-
-def hermite_d1(xi: float, L: float) -> np.ndarray:
-    """d/dz of the Hermite shape functions."""
-    x2 = xi * xi
-    return np.array([(-6 * xi + 6 * x2) / L, 1 - 4 * xi + 3 * x2, (6 * xi - 6 * x2) / L, 3 * x2 - 2 * xi])
+# the wires' Hermite shape functions and their slope (d/dz along the strip), at xi in [0, 1]
+hermite = el.hermite
+hermite_d1 = el.hermite_slope
 
 
 def hermite_d2(xi: float, L: float) -> np.ndarray:

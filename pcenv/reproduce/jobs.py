@@ -200,7 +200,7 @@ def load_case(out: Path, case_id: str) -> CaseData:
 
 def run_case(out: str, case, hash_: str, fmt: str = "npz", aliases: tuple = ()) -> dict[str, Any]:
     """Simulate one case with its scenario's solver, store it (and its aliases); runs in a worker."""
-    from pcenv.simulate import simulate
+    from pcenv.simulation import simulate
 
     t0 = time.perf_counter()
     result = simulate(case.scenario, progress=False)

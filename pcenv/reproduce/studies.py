@@ -1,7 +1,7 @@
 """Study files: a small format of their own that expands into scenario cases.
 
-A study is not a scenario (the scenario schema is fixed); it lives beside them in ``configs/scenarios/``
-with a top-level ``study:`` key, which the scenario listing skips. Format::
+A study is not a scenario (the scenario schema is fixed); the bundled ones live in their own folder,
+``pcenv/configs/studies/``. Format::
 
     study: sweep                     # what the study is for: sweep | irregularity | double | strip-stiffness
     title: "..."                     # optional, shown in the report
@@ -27,12 +27,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
-from pcenv.config.bundled import CONFIG_DIR, _read_yaml, is_study_file, load_raw, resolve_scenario_dict
+from pcenv.config.bundled import _is_file, _read_yaml, available, bundled_file, load_raw, resolve_scenario_dict
 from pcenv.config.loader import _YAML12_FLOAT, from_dict
 from pcenv.config.schema import ScenarioParams
 from pcenv.errors import ConfigError
 
-STUDY_DIR = CONFIG_DIR / "scenarios"  # beside the scenarios; a top-level `study:` key tells them apart
 STUDY_KINDS = ("sweep", "irregularity", "double", "strip-stiffness")
 TOP_KEYS = ("bases", "quick_speeds_kmh", "set", "speeds_kmh", "study", "title", "variants")
 VARIANT_KEYS = ("scale", "set")
@@ -80,19 +79,20 @@ class Case:
 
 
 def available_studies() -> list[str]:
-    return sorted(p.stem for p in STUDY_DIR.glob("*.yaml") if is_study_file(p))
+    return available("study")
 
 
-def _study_path(ref: str) -> Path:
+def _study_path(ref: str):
+    """The study file (a path, or the bundled resource) and its name."""
     p = Path(ref)
     if ref.endswith((".yaml", ".yml")):
         if not p.is_file():
             raise ConfigError("study", ref, "no such file")
-        return p
-    bundled = STUDY_DIR / f"{ref}.yaml"
-    if "/" in ref or not bundled.is_file() or not is_study_file(bundled):
+        return p, p.stem
+    bundled = bundled_file("study", ref)
+    if "/" in ref or not _is_file(bundled):
         raise ConfigError("study", ref, f"unknown study; bundled ones are {available_studies()}, or give a .yaml path")
-    return bundled
+    return bundled, ref
 
 
 def _speeds(value: Any, key: str) -> tuple[float, ...]:
@@ -176,13 +176,13 @@ def parse_study(data: Any, name: str, path: str = "") -> Study:
 
 
 def load_study(ref: str) -> Study:
-    """A study from a bundled name (a study file in configs/scenarios) or a .yaml path."""
-    path = _study_path(ref)
+    """A study from a bundled name (``pcenv/configs/studies/NAME.yaml``) or a .yaml path."""
+    path, name = _study_path(ref)
     data = _read_yaml(path, "study")
     try:
-        return parse_study(data, path.stem, str(path))
+        return parse_study(data, name, str(path))
     except ConfigError as exc:  # name the file as well as the key
-        raise ConfigError(f"{path.stem}: {exc.path}", exc.value, exc.allowed) from None
+        raise ConfigError(f"{name}: {exc.path}", exc.value, exc.allowed) from None
 
 
 def _override(key: str, value: Any) -> str:

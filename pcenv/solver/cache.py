@@ -18,6 +18,7 @@ from typing import Callable
 import numpy as np
 
 from pcenv.io import atomic_write_bytes
+from pcenv.notice import notice
 
 
 def cache_dir() -> Path:
@@ -28,8 +29,10 @@ def cache_dir() -> Path:
     return Path(base) / "pcenv"
 
 
-def cached_arrays(kind: str, key: str, build: Callable[[], dict], enabled: bool = True) -> tuple[dict, bool]:
-    """Arrays for ``key`` from the cache, or ``build()`` them and store them. Returns (arrays, hit)."""
+def cached_arrays(kind: str, key: str, build: Callable[[], dict], enabled: bool = True,
+                  describe: str | None = None) -> tuple[dict, bool]:
+    """Arrays for ``key`` from the cache, or ``build()`` them and store them. Returns (arrays, hit).
+    ``describe``: what a build does, reported as a notice (with the cache folder) before it starts."""
     path = cache_dir() / kind / f"{key}.npz"
     if enabled and path.is_file():
         try:
@@ -42,6 +45,9 @@ def cached_arrays(kind: str, key: str, build: Callable[[], dict], enabled: bool 
             return arrays, True
         except (OSError, ValueError, zipfile.BadZipFile, EOFError):
             pass  # damaged entry: rebuild it below
+    if describe:
+        notice(f"{describe} (once: the result is cached in {path.parent})" if enabled
+               else f"{describe} (the cache is off: solver.cache=false)")
     arrays = build()
     if enabled:
         try:

@@ -35,13 +35,14 @@ import warnings
 import numpy as np
 
 from pcenv.errors import ConfigError, SimulationError
+from pcenv.notice import notice
 from pcenv.solver import modal_kernel as kern
 from pcenv.solver.cache import cached_arrays
 from pcenv.solver.modal_model import CatenaryModalModel, build_modal_model, model_key
 from pcenv.solver.modal_propagator import SCHEMES, coefficients, exact_state_step
 from pcenv.solver.modal_surface import surface_table
-from pcenv.solver.reference import RawHistory, check_time_step
-from pcenv.solver.system import CoupledSystem
+from pcenv.solver.result import RawHistory
+from pcenv.solver.system import CoupledSystem, check_time_step
 
 PROFILE_STEP_M = 5.0e-3
 CHECK_EVERY = 1  # steps between checks of a dropper outside the window
@@ -67,10 +68,27 @@ def modal_model_for(system: CoupledSystem, cutoff_hz: float, residual: bool = Tr
     cat = system.catenary
     reach = residual_reach_m if residual else 0.0
     key = model_key(cat, cutoff_hz, reach, lateral_cutoff_hz) + ("r" if residual else "n")
+    describe = (f"building the modal basis of the {cat.params.name} catenary ({cat.params.n_spans} spans, "
+                f"{cat.n_dof} DOFs, modes to {cutoff_hz:g} Hz); this can take a minute or more")
     arrays, hit = cached_arrays(
         "modal", key, lambda: build_modal_model(cat, cutoff_hz, residual_reach_m, residual,
-                                                lateral_cutoff_hz=lateral_cutoff_hz).to_arrays(), cache)
+                                                lateral_cutoff_hz=lateral_cutoff_hz).to_arrays(), cache, describe)
     return CatenaryModalModel.from_arrays(arrays, key), hit, time.perf_counter() - t0
+
+
+_KERNEL_CALLED = [False]
+
+
+def _announce_compilation() -> None:
+    """A notice where the kernel is about to be compiled (no usable disk cache); silent otherwise."""
+    cache = getattr(kern.run_steps, "_cache", None)
+    try:
+        if cache is None or cache._cache_file._load_index():  # no disk cache, or one that holds the kernel
+            return
+        where = cache._cache_path
+    except Exception:  # numba internals: a notice is not worth a failure
+        return
+    notice(f"compiling the modal solver's kernel; this can take a minute (once: numba caches it in {where})")
 
 
 class ModalStepper:
@@ -412,6 +430,43 @@ class ModalStepper:
             raise ValueError("the modal solver takes extra forces on pantograph DOFs only")
         return np.ascontiguousarray(f[self.n_cat:])
 
+    def integrate(self, duration_s: float, output_every: int = 1, progress=None) -> RawHistory:
+        """Reset, then integrate for ``duration_s`` seconds recording every ``output_every``-th step
+        (``progress(n)`` is called after each chunk of ``n`` steps)."""
+        self.reset()
+        system, dt_s = self.system, self.dt_s
+        n_steps = int(round(duration_s / dt_s))
+        n_out = n_steps // output_every + 1
+        rec = _empty_records(self, n_out)
+        # row 0: the initial state
+        rec[0][0] = 0.0
+        for j, c in enumerate(system.collectors):
+            rec[1][0, j] = self._col_x0[j]
+            normal = self.contact_normal[j]
+            lam = self.lam_c[j]
+            rec[2][0, j] = lam * normal[1]
+            rec[3][0, j] = lam * normal
+            rec[3][0, j, 0] += system.pantographs[c.pantograph].friction_coefficient * max(lam, 0.0)
+            sensor = system.pantographs[c.pantograph].sensor_rows(c.index)
+            q = self._st[3][c.dof_offset - self.n_cat:c.dof_offset - self.n_cat + c.n_dof]
+            rec[4][0, j] = sensor[1] @ q
+        rec[6][0] = self.catenary_value(system.catenary.support_uplift_dofs, 0)
+        rec[7][0] = self.slack_droppers
+        chunk = max(output_every, (2000 // output_every) * output_every)
+        done, k = 0, 1
+        while done < n_steps:
+            n = min(chunk, n_steps - done)
+            k += self.run(n, None, rec, output_every, k) if n else 0
+            # records are written at steps that are multiples of output_every (counted from t = 0)
+            done += n
+            if progress is not None:
+                progress(n)
+        _fill_supports(rec[0], rec[6])
+        hist = RawHistory(t_s=rec[0], collector_x_m=rec[1], contact_force_N=rec[2], collector_disp_m=rec[4],
+                          collector_accel_ms2=rec[5][:, :, 1].copy(), support_uplift_m=rec[6], slack_droppers=rec[7],
+                          active_set_iterations=rec[8], contact_force_xyz_N=rec[3], collector_accel_xyz_ms2=rec[5])
+        return hist
+
     def run(self, n_steps: int, extra_force=None, rec=None, record_every: int = 0, rec0: int = 0) -> int:
         """Advance ``n_steps`` (the same extra force on each); returns the records written."""
         if rec is None:
@@ -420,6 +475,10 @@ class ModalStepper:
         return self._run(n_steps, self._extra(extra_force), rec, record_every, rec0)
 
     def _run(self, n_steps: int, f_extra_p: np.ndarray, rec, record_every: int, rec0: int) -> int:
+        if not _KERNEL_CALLED[0]:  # its first call in this process
+            _KERNEL_CALLED[0] = True
+            if getattr(kern.run_steps, "signatures", None) == []:  # (None: a plain function, no JIT)
+                _announce_compilation()
         code, step, n_rec = kern.run_steps(
             int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
             self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, f_extra_p,
@@ -529,35 +588,4 @@ def integrate_modal(system: CoupledSystem, duration_s: float, dt_s: float, alpha
                     output_every: int = 1, progress=None, **options) -> tuple[RawHistory, ModalStepper]:
     """Integrate from the static initial state for ``duration_s`` (see :class:`ModalStepper`)."""
     st = ModalStepper(system, dt_s, alpha, **options)
-    nc = len(system.collectors)
-    n_steps = int(round(duration_s / dt_s))
-    n_out = n_steps // output_every + 1
-    rec = _empty_records(st, n_out)
-    # row 0: the initial state
-    rec[0][0] = 0.0
-    for j, c in enumerate(system.collectors):
-        rec[1][0, j] = st._col_x0[j]
-        normal = st.contact_normal[j]
-        lam = st.lam_c[j]
-        rec[2][0, j] = lam * normal[1]
-        rec[3][0, j] = lam * normal
-        rec[3][0, j, 0] += system.pantographs[c.pantograph].friction_coefficient * max(lam, 0.0)
-        sensor = system.pantographs[c.pantograph].sensor_rows(c.index)
-        q = st._st[3][c.dof_offset - st.n_cat:c.dof_offset - st.n_cat + c.n_dof]
-        rec[4][0, j] = sensor[1] @ q
-    rec[6][0] = st.catenary_value(system.catenary.support_uplift_dofs, 0)
-    rec[7][0] = st.slack_droppers
-    chunk = max(output_every, (2000 // output_every) * output_every)
-    done, k = 0, 1
-    while done < n_steps:
-        n = min(chunk, n_steps - done)
-        k += st.run(n, None, rec, output_every, k) if n else 0
-        # records are written at steps that are multiples of output_every (counted from t = 0)
-        done += n
-        if progress is not None:
-            progress(n)
-    _fill_supports(rec[0], rec[6])
-    hist = RawHistory(t_s=rec[0], collector_x_m=rec[1], contact_force_N=rec[2], collector_disp_m=rec[4],
-                      collector_accel_ms2=rec[5][:, :, 1].copy(), support_uplift_m=rec[6], slack_droppers=rec[7],
-                      active_set_iterations=rec[8], contact_force_xyz_N=rec[3], collector_accel_xyz_ms2=rec[5])
-    return hist, st
+    return st.integrate(duration_s, output_every, progress), st

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from pcenv.catenary.model import CatenaryModel
-from pcenv.solver.linalg import SPDFactor
+from pcenv.numerics.linalg import SPDFactor
 from pcenv.solver.modal_basis import ModeBlock, compute_modes
 
 DOF_TYPES = ("v", "rv", "w", "rw", "u")

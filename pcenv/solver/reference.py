@@ -3,7 +3,7 @@
 The linear part (wires, taut droppers, supports, pantograph springs) gives one
 effective matrix, factorised once. Slack droppers and unilateral contact are
 piecewise-linear interface forces solved exactly in every step by an active-set
-iteration (see :mod:`pcenv.solver.active_set`): the step is repeated with the new set
+iteration (see :mod:`pcenv.numerics.active_set`): the step is repeated with the new set
 of slack droppers and contacts until that set no longer changes. ``alpha = 0`` is
 Newmark's average-acceleration rule (energy conserving); ``alpha < 0`` damps the
 highest, mesh-dependent frequencies.
@@ -12,31 +12,14 @@ highest, mesh-dependent frequencies.
 from __future__ import annotations
 
 from collections import OrderedDict
-from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from pcenv.errors import SimulationError
-from pcenv.solver.active_set import solve_active_set
-from pcenv.solver.system import CoupledSystem
-from pcenv.solver.linalg import SPDFactor
-
-
-@dataclass
-class RawHistory:
-    """Arrays recorded by a run, one row per output step."""
-
-    t_s: np.ndarray
-    collector_x_m: np.ndarray  # (n_out, n_collectors)
-    contact_force_N: np.ndarray  # (n_out, n_collectors)
-    collector_disp_m: np.ndarray
-    collector_accel_ms2: np.ndarray
-    support_uplift_m: np.ndarray  # (n_out, n_interior_supports)
-    contact_force_xyz_N: np.ndarray  # (n_out, n_collectors, 3): normal force plus friction, on the wire
-    collector_accel_xyz_ms2: np.ndarray  # (n_out, n_collectors, 3): at each collector's accelerometer
-    slack_droppers: np.ndarray  # (n_out,)
-    active_set_iterations: np.ndarray
+from pcenv.numerics.active_set import solve_active_set
+from pcenv.numerics.linalg import SPDFactor
+from pcenv.solver.result import RawHistory
+from pcenv.solver.system import CoupledSystem, check_time_step
 
 
 class _ColumnCache:
@@ -64,19 +47,6 @@ class _ColumnCache:
         for d, w in zip(dofs, weights):
             out += w * self.get(int(d))
         return out
-
-
-def check_time_step(system: CoupledSystem, dt_s: float) -> None:
-    """The contact point may cross at most one element per step."""
-    from pcenv.errors import ConfigError
-
-    h_min = float(np.min(np.diff(system.catenary.geo.x_m)))
-    if system.speed_m_s * dt_s > h_min:
-        raise ConfigError(
-            "solver.dt_s", dt_s,
-            f"too large: at {system.speed_kmh:g} km/h the contact point would cross more than one "
-            f"element ({h_min:.3g} m) per step; use dt_s <= {h_min / system.speed_m_s:.3g} s",
-        )
 
 
 class ReferenceStepper:
@@ -238,30 +208,38 @@ class ReferenceStepper:
     def slack_droppers(self) -> int:
         return int(self.active[: self.nd].sum())
 
+    def integrate(self, duration_s: float, output_every: int = 1, progress=None) -> RawHistory:
+        """Reset, then integrate for ``duration_s`` seconds recording every ``output_every``-th step
+        (``progress(n)`` is called after each step)."""
+        self.reset()
+        system = self.system
+        nc = self.nc
+        n_steps = int(round(duration_s / self.dt_s))
+        n_out = n_steps // output_every + 1
+        sup = system.catenary.support_uplift_dofs
+        hist = RawHistory(
+            t_s=np.zeros(n_out), collector_x_m=np.zeros((n_out, nc)), contact_force_N=np.zeros((n_out, nc)),
+            collector_disp_m=np.zeros((n_out, nc)), collector_accel_ms2=np.zeros((n_out, nc)),
+            support_uplift_m=np.zeros((n_out, len(sup))), slack_droppers=np.zeros(n_out, dtype=int),
+            active_set_iterations=np.zeros(n_out, dtype=int),
+            contact_force_xyz_N=np.zeros((n_out, nc, 3)), collector_accel_xyz_ms2=np.zeros((n_out, nc, 3)),
+        )
+        _record(hist, 0, self, sup)
+        for step in range(1, n_steps + 1):
+            self.step()
+            if step % output_every == 0:
+                _record(hist, step // output_every, self, sup)
+            if progress is not None:
+                progress(1)
+        return hist
+
+
 
 def integrate(system: CoupledSystem, duration_s: float, dt_s: float, alpha: float = -0.05,
               output_every: int = 1, max_active_set_iterations: int = 50, progress=None) -> RawHistory:
     """Integrate from the static initial state for ``duration_s`` seconds."""
-    st = ReferenceStepper(system, dt_s, alpha, max_active_set_iterations)
-    nc = st.nc
-    n_steps = int(round(duration_s / dt_s))
-    n_out = n_steps // output_every + 1
-    sup = system.catenary.support_uplift_dofs
-    hist = RawHistory(
-        t_s=np.zeros(n_out), collector_x_m=np.zeros((n_out, nc)), contact_force_N=np.zeros((n_out, nc)),
-        collector_disp_m=np.zeros((n_out, nc)), collector_accel_ms2=np.zeros((n_out, nc)),
-        support_uplift_m=np.zeros((n_out, len(sup))), slack_droppers=np.zeros(n_out, dtype=int),
-        active_set_iterations=np.zeros(n_out, dtype=int),
-        contact_force_xyz_N=np.zeros((n_out, nc, 3)), collector_accel_xyz_ms2=np.zeros((n_out, nc, 3)),
-    )
-    _record(hist, 0, st, sup)
-    for step in range(1, n_steps + 1):
-        st.step()
-        if step % output_every == 0:
-            _record(hist, step // output_every, st, sup)
-        if progress is not None:
-            progress(1)
-    return hist
+    return ReferenceStepper(system, dt_s, alpha, max_active_set_iterations).integrate(duration_s, output_every,
+                                                                                      progress)
 
 
 def _nonlinear_force(n, Bd, lam_d, bs, lam_c) -> np.ndarray:

@@ -11,9 +11,24 @@ import numpy as np
 from pcenv.config.loader import to_dict
 from pcenv.config.schema import ScenarioParams
 from pcenv.metrics import ForceStats, force_statistics, welch_spectrum
-from pcenv.solver.reference import RawHistory
 
 G_MS2 = 9.81
+
+
+@dataclass
+class RawHistory:
+    """Arrays recorded by a run, one row per output step."""
+
+    t_s: np.ndarray
+    collector_x_m: np.ndarray  # (n_out, n_collectors)
+    contact_force_N: np.ndarray  # (n_out, n_collectors)
+    collector_disp_m: np.ndarray
+    collector_accel_ms2: np.ndarray
+    support_uplift_m: np.ndarray  # (n_out, n_interior_supports)
+    contact_force_xyz_N: np.ndarray  # (n_out, n_collectors, 3): normal force plus friction, on the wire
+    collector_accel_xyz_ms2: np.ndarray  # (n_out, n_collectors, 3): at each collector's accelerometer
+    slack_droppers: np.ndarray  # (n_out,)
+    active_set_iterations: np.ndarray
 
 
 @dataclass

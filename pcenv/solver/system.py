@@ -11,13 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from pcenv.catenary.model import CatenaryModel
 from pcenv.errors import ConfigError
+from pcenv.numerics.active_set import solve_active_set
+from pcenv.numerics.linalg import SPDFactor
 from pcenv.pantograph.base import Pantograph
-from pcenv.solver.active_set import solve_active_set
-from pcenv.solver.linalg import SPDFactor
 
 
 @dataclass
@@ -189,3 +188,14 @@ class CoupledSystem:
         self.initial_dropper_force = lam
         self.initial_dropper_active = active
         return u
+
+
+def check_time_step(system: CoupledSystem, dt_s: float) -> None:
+    """The contact point may cross at most one element per step."""
+    h_min = float(np.min(np.diff(system.catenary.geo.x_m)))
+    if system.speed_m_s * dt_s > h_min:
+        raise ConfigError(
+            "solver.dt_s", dt_s,
+            f"too large: at {system.speed_kmh:g} km/h the contact point would cross more than one "
+            f"element ({h_min:.3g} m) per step; use dt_s <= {h_min / system.speed_m_s:.3g} s",
+        )

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from pcenv.notice import strip_notices
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -104,7 +106,7 @@ def test_evaluate_refuses_a_policy_on_another_actuator(sac_run, tmp_path):
                           "250", "--episodes", "1", "--env-kwarg", "actuator.location=head", "--quiet"],
                          cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert out.returncode == 2, out.stderr
-    lines = out.stderr.strip().splitlines()
+    lines = strip_notices(out.stderr).strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"pcenv evaluate: error: policy {policy}: actuator.location is "
                                                    "'head' in the evaluation environment, the policy was trained "
                                                    "with 'frame'"), out.stderr

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
+from pcenv.notice import strip_notices
+
 pytest.importorskip("stable_baselines3")
 
 from agents.config import HyperparamError  # noqa: E402
@@ -212,5 +214,5 @@ def test_a_bad_residual_is_one_line_and_exit_2(tmp_path):
                           str(tmp_path / "r"), "--set", "residual={controller: lqg}", "--quiet"],
                          capture_output=True, text=True, timeout=300)
     assert out.returncode == 2, out.stderr
-    lines = out.stderr.strip().splitlines()
+    lines = strip_notices(out.stderr).strip().splitlines()
     assert len(lines) == 1 and "residual.controller = 'lqg'" in lines[0] and "(in --set)" in lines[0], out.stderr

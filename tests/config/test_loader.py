@@ -1060,11 +1060,13 @@ def test_error_message_for_a_very_long_integer():
     assert info.value.path == "name"
 
 
-def test_studies_beside_the_scenarios_are_not_listed_or_loaded_as_scenarios():
-    from pcenv.config.bundled import CONFIG_DIR, is_study_file
-
-    studies = [p.stem for p in (CONFIG_DIR / "scenarios").glob("*.yaml") if is_study_file(p)]
+def test_studies_in_their_own_folder_are_not_listed_or_loaded_as_scenarios():
+    studies = available("study")
     assert {"seed-sweep", "seed-irregularity", "seed-double"} <= set(studies)
     assert not set(studies) & set(available("scenario"))
+    for name in studies:  # the folder holds studies only, the scenarios' folder none
+        assert "study" in yaml.safe_load((CONFIG_DIR / "studies" / f"{name}.yaml").read_text())
+    for name in available("scenario"):
+        assert "study" not in yaml.safe_load((CONFIG_DIR / "scenarios" / f"{name}.yaml").read_text())
     with pytest.raises(ConfigError, match="reproduction study.*pcenv reproduce --study seed-sweep"):
         load_scenario("seed-sweep")

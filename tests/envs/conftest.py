@@ -61,7 +61,7 @@ def assert_same_episode(a, b):
 
 
 def assert_record_matches_simulation(rec, res, n_collectors):
-    """An environment's solver-rate record equals ``pcenv.simulate``'s result over their common steps."""
+    """An environment's solver-rate record equals ``pcenv.simulation``'s result over their common steps."""
     n = min(len(rec["t_s"]), len(res.t_s))
     assert n > 200
     np.testing.assert_array_equal(rec["t_s"][:n], res.t_s[:n])

@@ -198,6 +198,9 @@ def test_render_rgb_array_and_human():
     assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
     assert frame.shape[1] > frame.shape[0]  # two pantographs side by side
     assert frame.std() > 10  # something is drawn
+    fig = env.unwrapped._view.fig
+    assert env.unwrapped._view.messenger_shown is False  # the modal solver cannot read the messenger
+    assert len(fig.axes) == 4 and all(ax.lines for ax in fig.axes)  # 2 panels x 2 pantographs, none empty
     env.close()
     human = PantographLiteEnv(render_mode="human", **QUICK["pcenv/PantographLite-v0"])
     with warnings.catch_warnings(record=True) as caught:
@@ -207,6 +210,44 @@ def test_render_rgb_array_and_human():
         assert human.render() is None
     assert [str(w.message) for w in caught] == []
     human.close()
+
+
+def test_render_draws_the_messenger_where_the_solver_reads_it():
+    from pcenv.envs.stepper import reference_stepper
+
+    env = PantographLiteEnv(render_mode="rgb_array", stepper_factory=reference_stepper,
+                            **QUICK["pcenv/PantographLite-v0"])
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(np.zeros(1))
+    env.render()
+    view = env.unwrapped._view
+    assert view.messenger_shown is True
+    assert len(view.fig.axes) == 3 and all(ax.lines for ax in view.fig.axes)
+    heights = view.fig.axes[0].lines[0].get_ydata()
+    contact = view.fig.axes[1].lines[0].get_ydata()
+    assert np.isfinite(heights).all() and heights.min() > contact.max()  # the messenger above the contact wire
+    env.close()
+
+
+def test_solver_overrides_choose_and_set_the_stepper():
+    """Without a stepper_factory the environment steps with the solver its scenario names, with the
+    scenario's settings (as pcenv.simulate does): solver.* overrides are not ignored."""
+    from pcenv.solver.modal import ModalStepper
+    from pcenv.solver.reference import ReferenceStepper
+
+    env = PantographLiteEnv(**QUICK["pcenv/PantographLite-v0"])
+    env.reset(seed=0)
+    st = env.unwrapped._ep.entry.stepper
+    assert isinstance(st, ModalStepper) and st.cutoff_hz == 250.0
+    env = PantographLiteEnv(overrides=["solver.cutoff_hz=200"], **QUICK["pcenv/PantographLite-v0"])
+    env.reset(seed=0)
+    assert env.unwrapped._ep.entry.stepper.cutoff_hz == 200.0
+    env = PantographLiteEnv(overrides=["solver.kind=reference"], **{**QUICK["pcenv/PantographLite-v0"],
+                                                                    "dt_s": 0.0005})
+    env.reset(seed=0)
+    assert isinstance(env.unwrapped._ep.entry.stepper, ReferenceStepper)
+    assert env.unwrapped.scenario.solver.kind == "reference"
 
 
 def test_a_stepper_that_changes_step_keeps_every_step():

@@ -244,7 +244,7 @@ def test_reward_cutoff_filters_the_force_term_causally():
 @pytest.mark.parametrize("cls, env_id", [(PantographLiteEnv, "pcenv/PantographLite-v0"),
                                          (PantographEnv, "pcenv/Pantograph-v0")])
 def test_passive_env_reproduces_the_simulator(cls, env_id):
-    from pcenv.simulate import simulate
+    from pcenv.simulation import simulate
 
     env = cls(**QUICK[env_id])
     episode(env, [0.0])

@@ -73,7 +73,7 @@ def test_an_empty_surface_irregularity_changes_no_force():
 
 # ---------------------------------------------------------------- physics and reproducibility
 def test_episode_reproduces_simulate_of_its_own_irregularity():
-    from pcenv.simulate import simulate
+    from pcenv.simulation import simulate
 
     env = PantographEnv(**SEED, surface_irregularity=SURF)
     plain = passive(PantographEnv(**SEED))[2]

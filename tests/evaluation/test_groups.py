@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from pcenv.evaluation.groups import format_groups, format_groups_markdown, group_rows, parse_groups
+from pcenv.notice import strip_notices
 
 LITE = "pcenv/PantographLite-v0"
 
@@ -64,7 +65,7 @@ def test_cli_refuses_a_bad_group_before_running():
     out = subprocess.run([sys.executable, "-m", "pcenv.cli", "evaluate", "--env", LITE, "--controller", "pid",
                           "--group", "g=pid,lqg", "--quiet"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 2
-    lines = out.stderr.strip().splitlines()
+    lines = strip_notices(out.stderr).strip().splitlines()
     assert len(lines) == 1 and "'lqg' is not a --controller" in lines[0], out.stderr
 
 

@@ -10,6 +10,7 @@ import pytest
 
 from pcenv.evaluation import TEST_SEED, evaluate, format_table
 from pcenv.evaluation.protocol import TEST_ENV_KWARGS, TRAINING_SURFACE, Candidate, resolve_env
+from pcenv.notice import strip_notices
 from tests.envs.conftest import quick
 
 LITE = "pcenv/PantographLite-v0"
@@ -84,7 +85,7 @@ def test_bad_input_is_one_clear_line_and_exit_2(argv, message):
     out = subprocess.run([sys.executable, "-m", "pcenv.cli", "evaluate", *argv, "--quiet"], capture_output=True,
                          text=True, timeout=300)
     assert out.returncode == 2, out.stderr
-    lines = out.stderr.strip().splitlines()
+    lines = strip_notices(out.stderr).strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("pcenv evaluate: error:") and message in lines[0], out.stderr
 
 

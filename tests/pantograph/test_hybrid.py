@@ -6,7 +6,7 @@ import pytest
 from pcenv.config import load_pantograph, load_scenario
 from pcenv.pantograph import build_pantograph
 from pcenv.pantograph.strip import TABLE2_HZ
-from pcenv.simulate import build_system, simulate
+from pcenv.simulation import build_system, simulate
 from pcenv.solver.reference import integrate
 from tests.conftest import QUICK
 

@@ -5,7 +5,7 @@ import pytest
 
 from pcenv.config import load_pantograph, load_scenario
 from pcenv.pantograph import build_pantograph
-from pcenv.simulate import simulate
+from pcenv.simulation import simulate
 from tests.conftest import QUICK
 
 

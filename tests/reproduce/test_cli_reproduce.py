@@ -6,6 +6,7 @@ import sys
 import pytest
 
 from pcenv.cli import build_parser
+from pcenv.notice import strip_notices
 
 
 @pytest.mark.parametrize("argv, needle", [
@@ -20,7 +21,7 @@ def test_bad_input_is_one_line_and_exit_2(argv, needle, tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr
-    lines = proc.stderr.strip().splitlines()
+    lines = strip_notices(proc.stderr).strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("pcenv reproduce: error:") and needle in lines[0]
 
 

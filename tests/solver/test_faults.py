@@ -5,7 +5,7 @@ import pytest
 
 from pcenv.config import load_scenario
 from pcenv.errors import SimulationError
-from pcenv.simulate import build_system
+from pcenv.simulation import build_system
 from pcenv.solver.reference import integrate
 from tests.conftest import QUICK
 

@@ -15,7 +15,7 @@ from scipy.signal import welch
 
 from pcenv.config.bundled import load_scenario
 from pcenv.errors import SimulationError
-from pcenv.simulate import build_system, simulate
+from pcenv.simulation import build_system, simulate
 from pcenv.solver import cache as cache_mod
 from pcenv.solver.modal import ModalStepper, integrate_modal
 from pcenv.solver.modal_basis import compute_modes, eigenvalues_below
@@ -211,7 +211,7 @@ def test_pure_python_path_gives_the_compiled_result(tmp_path, scenario, scheme):
     rules; the seed line adds the 3D wire, two collectors on hybrid strips, friction, blocks at rest)."""
     code = (
         "import json, sys; from pcenv.config.bundled import load_scenario;"
-        "from pcenv.simulate import build_system; from pcenv.solver.modal import integrate_modal;"
+        "from pcenv.simulation import build_system; from pcenv.solver.modal import integrate_modal;"
         f"s = load_scenario('{scenario}', ['catenary.n_spans=2', 'catenary.mesh.element_length_m=1.0',"
         "'start_m=10', 'end_m=90', 'section_m=[20, 80]', 'solver.dt_s=0.001']);"
         f"h, st = integrate_modal(build_system(s), 0.05, s.solver.dt_s, cutoff_hz=80.0, scheme='{scheme}');"

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from pcenv.config.bundled import load_scenario
-from pcenv.simulate import build_system
+from pcenv.simulation import build_system
 from pcenv.solver import modal as modal_mod
 from pcenv.solver.modal import ModalStepper, integrate_modal
 from pcenv.solver.modal_ops import solve_in_place

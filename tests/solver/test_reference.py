@@ -5,7 +5,7 @@ import pytest
 
 from pcenv.config import load_scenario
 from pcenv.errors import ConfigError
-from pcenv.simulate import simulate
+from pcenv.simulation import simulate
 from tests.conftest import QUICK
 
 
@@ -82,7 +82,7 @@ def test_speed_at_wave_speed_is_refused():
 
 
 def test_kicked_pantograph_settles_back_to_its_static_force():
-    from pcenv.simulate import build_system
+    from pcenv.simulation import build_system
     from pcenv.solver.reference import ReferenceStepper
 
     s = load_scenario("en50318", QUICK + ["catenary.mesh.element_length_m=1.0", "speed_kmh=1"])

@@ -7,7 +7,23 @@ what makes a catenary wire carry load.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+
+
+@dataclass(frozen=True)
+class SectionProps:
+    """Beam properties of one element (SI): the products the element matrices need."""
+
+    EA_N: float
+    EIv_Nm2: float  # vertical bending (about X)
+    EIl_Nm2: float  # longitudinal bending (about Y)
+    GJ_Nm2: float  # torsion about Z
+    m_kg_m: float  # mass per length rho A
+    rIv_kgm: float  # rotary inertia per length rho I_v (kg m)
+    rIl_kgm: float  # rotary inertia per length rho I_l
+    rIp_kgm: float  # torsional inertia per length rho I_p
 
 
 def bending_stiffness(EI: float, L: float) -> np.ndarray:

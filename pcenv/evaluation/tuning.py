@@ -26,13 +26,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-TUNE_SPEEDS_KMH = (270.0, 330.0, 390.0)
-TUNE_SPEEDS_BY_ENV = {"pcenv/PantographLite-v0": (210.0, 260.0, 310.0)}  # its training range: 200-320 km/h
+from pcenv.controllers.identify import tune_speeds
 
-
-def tune_speeds(env_id: str) -> tuple[float, ...]:
-    """Tuning speeds of an environment id (km/h): inside its training range, none a test speed."""
-    return TUNE_SPEEDS_BY_ENV.get(env_id, TUNE_SPEEDS_KMH)
 N_RANDOM = 16  # random candidates of the first stage
 RANDOM_SEED = 0  # their generator's seed (the procedure is deterministic)
 ROUNDS = 1
@@ -165,6 +160,6 @@ def tune(env_id: str, name: str, env_kwargs: dict | None = None, episodes: int =
     data.setdefault(key[0], {}).setdefault(key[1], {})[name] = entry
     from pcenv.io import atomic_write_text
 
-    atomic_write_text(path, "# Gains written by `pcenv tune` (pcenv/controllers/tuning.py); do not edit by hand.\n"
+    atomic_write_text(path, "# Gains written by `pcenv tune` (pcenv/evaluation/tuning.py); do not edit by hand.\n"
                       + yaml.safe_dump(data, sort_keys=True, width=110))
     return entry, path

@@ -7,7 +7,7 @@ from pcenv.catenary import CatenaryModel
 from pcenv.catenary.analysis import StaticSolver
 from pcenv.config import load_catenary
 from pcenv.errors import SimulationError
-from pcenv.solver.active_set import solve_active_set
+from pcenv.numerics.active_set import solve_active_set
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,41 @@
+"""Run a scenario: build the catenary and pantographs, integrate, wrap the result."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from pcenv.config.schema import ScenarioParams
+from pcenv.solver.build import build_system, make_stepper, modal_options  # noqa: F401 (part of this module's API)
+from pcenv.solver.result import SimulationResult
+from pcenv.solver.system import CoupledSystem, check_time_step
+
+
+def _stepper(system: CoupledSystem, s: ScenarioParams):
+    """The scenario's solver for a built system (the time step checked first)."""
+    check_time_step(system, s.solver.dt_s)  # before the modal basis is built
+    return make_stepper(system, s.solver)
+
+
+def simulate(s: ScenarioParams, progress: bool = False) -> SimulationResult:
+    """Simulate one scenario with its solver settings; ``progress`` shows a bar (after the set-up,
+    which reports a first-time modal basis build or kernel compilation itself: pcenv/notice.py)."""
+    t0 = time.perf_counter()
+    system = build_system(s)
+    stepper = _stepper(system, s)
+    n_steps = int(round(s.duration_s / s.solver.dt_s))
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_steps, desc=f"{s.name} {s.speed_kmh:g} km/h", unit="step", mininterval=0.5)
+    try:
+        raw = stepper.integrate(s.duration_s, s.solver.output_every, progress=bar.update if bar else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    collector_of = [(c.pantograph, c.index) for c in system.collectors]
+    support_x = np.array(s.catenary.support_positions_m[1:-1])
+    return SimulationResult(scenario=s, raw=raw, collector_of=collector_of, support_x_m=support_x,
+                            wall_s=time.perf_counter() - t0, solver=s.solver.kind)
