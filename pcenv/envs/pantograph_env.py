@@ -21,24 +21,18 @@ from pcenv.config.loader import from_dict, parse_override, to_dict
 from pcenv.config.schema import CatenaryParams, ScenarioParams
 from pcenv.envs import _docs
 from pcenv.envs.actuator import Actuator, ActuatorParams, action_to_command_N
-from pcenv.envs.observation import (
-    OBSERVATION_MODES,
-    SENSOR_GROUPS,
-    lowpass_gain,
-    observation_entries,
-    scale_and_clip,
-    sensor_settings,
-)
+from pcenv.envs.episode import Episode
+from pcenv.envs.observation import OBSERVATION_MODES, sensor_settings
+from pcenv.envs.presets import load_presets
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
 from pcenv.envs.reward import reward_weights as _reward_weights
+from pcenv.envs.sensing import Sensing
 from pcenv.envs.stepper import reference_stepper
 from pcenv.envs.surface import SEED_MAX, draw_surface, episode_profile, parse_surface
-from pcenv.envs.presets import load_presets
 from pcenv.envs.systems import build_env_system
-from pcenv.solver.build import make_stepper
 from pcenv.errors import SimulationError
-from pcenv.metrics import force_statistics
 from pcenv.pantograph import Pantograph, build_pantograph
+from pcenv.solver.build import make_stepper
 
 PANTOGRAPH_MODELS = ("lumped", "rigid", "hybrid")
 RESET_OPTIONS = ("speed_kmh", "uplift_scale", "tension_scale", "irregularity_seed")
@@ -167,31 +161,6 @@ class _Entry:
     pans: list[_Pan] = field(default_factory=list)
     mass: np.ndarray | None = None  # collector masses, all pantographs
     flat: bool = True  # every contact normal is vertical (lumped, rigid): F_vertical = lam_c
-
-
-@dataclass
-class _Episode:
-    speed_kmh: float
-    uplift_scale: float
-    tension_scale: float
-    target_N: float
-    n_steps: int
-    entry: _Entry
-    actuator: Actuator
-    k: int = 0  # control steps done
-    done: bool = False
-    rec_t: np.ndarray | None = None
-    rec_F: np.ndarray | None = None  # (n_rec, n_p) pantograph totals
-    rec_Fc: np.ndarray | None = None  # (n_rec, n_collectors_total) contact force per collector
-    rec_act: np.ndarray | None = None  # (n_rec, n_p) applied actuator force
-    n_rec: int = 0
-    filt: dict = field(default_factory=dict)
-    ft_hist: np.ndarray | None = None  # (H, n_coll_total) measured F_t
-    act_hist: np.ndarray | None = None  # (A, n_p)
-    prev_action: np.ndarray | None = None
-    command_N: np.ndarray | None = None
-    reward_zi: np.ndarray | None = None  # state of the reward's low-pass, per pantograph
-    irregularity: object = None  # IrregularityParams of the episode
 
 
 class PantographEnv(gym.Env):
@@ -334,27 +303,20 @@ class PantographEnv(gym.Env):
 
         # ---- spaces
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_pantographs,), np.float32)
-        self.observation_entries = observation_entries(
-            self.n_pantographs, self.n_collectors, self.history_len, self.action_history_len,
-            self.actuator_params.max_force_N, self.observation_mode == "privileged")
-        e = self.observation_entries
-        self._scale = np.array([x.scale for x in e])
-        self._low = np.array([x.low for x in e])
-        self._high = np.array([x.high for x in e])
-        self.observation_space = spaces.Box(self._low.astype(np.float32), self._high.astype(np.float32),
+        self.sensing = Sensing(self.n_pantographs, self.n_collectors, self.history_len, self.action_history_len,
+                               self.actuator_params.max_force_N, self.observation_mode == "privileged",
+                               self.sensor_noise_std, self.sensor_noise_scale, self.sensor_cutoff_hz, self.dt_s,
+                               self.start_m, self.offsets_m, self._span_m)
+        self.observation_entries = self.sensing.entries
+        self.observation_space = spaces.Box(self.sensing.low.astype(np.float32), self.sensing.high.astype(np.float32),
                                             dtype=np.float32)
-        std = np.array([self.sensor_noise_std[x.group] if x.group else 0.0 for x in e])
-        self._noisy = np.flatnonzero([x.group is not None for x in e])
-        self._noise_std = std[self._noisy] * self.sensor_noise_scale
         self._systems: OrderedDict = OrderedDict()
-        self._ep: _Episode | None = None
+        self._ep: Episode | None = None
         self._view = None
         self._pending = None
         self._actions: list[np.ndarray] = []
         self._episode_rng_state = None
         self._episode_options: dict = {}
-        self._gains = {g: lowpass_gain(self.sensor_cutoff_hz[g], self.dt_s) for g in SENSOR_GROUPS}
-        self._filtering = any(k < 1.0 for k in self._gains.values())
 
     # ------------------------------------------------------------------ public helpers
     @property
@@ -390,12 +352,7 @@ class PantographEnv(gym.Env):
         ep = self._ep
         if ep is None or isinstance(ep, _Finished):
             raise RuntimeError("call reset() before episode_record()")
-        n, n_p = ep.n_rec, self.n_pantographs
-        t = ep.rec_t[:n].copy()
-        return {"t_s": t, "contact_force_N": ep.rec_Fc[:n].reshape(n, n_p, self.n_collectors).copy(),
-                "pantograph_force_N": ep.rec_F[:n].copy(), "actuator_force_N": ep.rec_act[:n].copy(),
-                "position_m": np.stack([self.start_m - off + ep.entry.system.speed_m_s * t for off in self.offsets_m],
-                                       axis=1)}
+        return ep.record(self.start_m, self.offsets_m, self.n_collectors)
 
     # ------------------------------------------------------------------ checks
     def _check_episode(self, v: float, uplift: float, tension: float, what: str) -> None:
@@ -586,17 +543,13 @@ class PantographEnv(gym.Env):
         entry = self._entry(t, up, v, surface)
         n_steps = self.episode_steps(v)
         act = Actuator(self.actuator_params, self.dt_s, self.n_pantographs)
-        ep = _Episode(v, up, t, self.target_force_at(v), n_steps, entry, act)
+        ep = Episode(v, up, t, self.target_force_at(v), n_steps, entry, act)
         ep.irregularity = self.scenario.irregularity if surface is None else surface
-        n_rec = n_steps * self.n_substeps + 1
         n_p = self.n_pantographs
-        ep.rec_t = np.zeros(n_rec)
-        ep.rec_F = np.zeros((n_rec, n_p))
-        ep.rec_Fc = np.zeros((n_rec, n_p * self.n_collectors))
-        ep.rec_act = np.zeros((n_rec, n_p))
-        true = self._sense(entry, np.zeros(n_p))
-        ep.filt = {g: true[g].copy() for g in SENSOR_GROUPS}
-        self._record(ep, true)
+        ep.allocate(self.n_substeps, n_p, self.n_collectors)
+        true = self.sensing.sense(entry, np.zeros(n_p))
+        ep.filt = self.sensing.filter_start(true)
+        ep.append(entry.stepper.t_s, true, n_p, self.n_collectors)
         ep.prev_action = np.zeros(n_p)
         ep.command_N = np.zeros(n_p)
         if self.reward_cutoff_hz is not None:
@@ -608,9 +561,9 @@ class PantographEnv(gym.Env):
         ep.act_hist = np.zeros((self.action_history_len, n_p))
         ep.ft_hist = np.zeros((self.history_len, n_p * self.n_collectors))
         self._ep = ep
-        meas = self._measure(ep)
+        meas = self.sensing.measure(ep.filt, self.np_random)
         ep.ft_hist[:] = meas["force_N"]
-        obs = self._observation(ep, meas, true)
+        obs = self.sensing.observation(ep, meas, true)
         info = {
             "speed_kmh": v, "uplift_scale": up, "tension_scale": t, "target_force_N": ep.target_N,
             "n_steps": n_steps, **self._state_info(ep, true),
@@ -620,87 +573,7 @@ class PantographEnv(gym.Env):
             info["surface_irregularity"] = drawn
         return obs, info
 
-    def _sense(self, entry: _Entry, actuator_N: np.ndarray, contact_N: np.ndarray | None = None) -> dict:
-        """True sensor signals now (before bandwidth and noise), and the contact forces."""
-        st = entry.stepper
-        lam = self._contact_force(entry) if contact_N is None else np.array(contact_N, dtype=float)
-        u, v, a = st.u, st.v, st.a
-        acc, disp, vel = [], [], []
-        for p in entry.pans:
-            sl = slice(p.off, p.off + p.n)
-            acc.append(p.rows @ a[sl])
-            disp.append(p.frame @ u[sl])
-            vel.append(p.frame @ v[sl])
-        acc = np.concatenate(acc)
-        return {"force_N": lam - entry.mass * acc, "accel_ms2": acc, "frame_disp_m": np.array(disp),
-                "frame_vel_ms": np.array(vel), "actuator_N": np.asarray(actuator_N, dtype=float).copy(),
-                "contact_N": lam.copy()}
-
-    @staticmethod
-    def _contact_force(entry: _Entry) -> np.ndarray:
-        """Vertical contact force of every collector now: the normal force times the normal's
-        vertical component (1 for flat contacts), as pcenv's results record it."""
-        st = entry.stepper
-        lam = np.array(st.lam_c, dtype=float)
-        if entry.flat:
-            return lam
-        return lam * st.contact_normal[:, 1]
-
-    def _record(self, ep: _Episode, true: dict) -> None:
-        i = ep.n_rec
-        ep.rec_t[i] = ep.entry.stepper.t_s
-        ep.rec_Fc[i] = true["contact_N"]
-        ep.rec_F[i] = true["contact_N"].reshape(self.n_pantographs, self.n_collectors).sum(axis=1)
-        ep.rec_act[i] = true["actuator_N"]
-        ep.n_rec = i + 1
-
-    def _measure(self, ep: _Episode) -> dict:
-        """Filtered signals plus Gaussian noise (one draw per noisy entry, every call)."""
-        z = self.np_random.standard_normal(len(self._noisy))
-        meas = {g: ep.filt[g].copy() for g in SENSOR_GROUPS}
-        noise = self._noise_std * z
-        # noise is laid out like the noisy observation entries: per pantograph F_t, a, disp, vel, actuator
-        nc, k = self.n_collectors, 0
-        for p in range(self.n_pantographs):
-            c = slice(p * nc, (p + 1) * nc)
-            meas["force_N"][c] += noise[k:k + nc]
-            meas["accel_ms2"][c] += noise[k + nc:k + 2 * nc]
-            meas["frame_disp_m"][p] += noise[k + 2 * nc]
-            meas["frame_vel_ms"][p] += noise[k + 2 * nc + 1]
-            meas["actuator_N"][p] += noise[k + 2 * nc + 2]
-            k += 2 * nc + 3
-        return meas
-
-    def _observation(self, ep: _Episode, meas: dict, true: dict) -> np.ndarray:
-        entry, nc = ep.entry, self.n_collectors
-        sy, st = entry.system, entry.stepper
-        t = st.t_s
-        parts = []
-        for p in range(self.n_pantographs):
-            c = slice(p * nc, (p + 1) * nc)
-            x = self.start_m - self.offsets_m[p] + sy.speed_m_s * t
-            ph = 2.0 * math.pi * (x % self._span_m) / self._span_m
-            parts += [meas["force_N"][c], meas["accel_ms2"][c],
-                      [meas["frame_disp_m"][p], meas["frame_vel_ms"][p], meas["actuator_N"][p],
-                       ep.speed_kmh, math.sin(ph), math.cos(ph)],
-                      ep.ft_hist[:, c].ravel(), ep.act_hist[:, p]]
-            if self.observation_mode == "privileged":
-                parts += [true["contact_N"][c], *self._wire_state(entry, p, t)]
-        raw = np.concatenate([np.asarray(q, dtype=float).ravel() for q in parts])
-        return scale_and_clip(raw, self._scale, self._low, self._high)
-
-    def _wire_state(self, entry: _Entry, p: int, t: float):
-        sy, st = entry.system, entry.stepper
-        up, vel = [], []
-        for c in sy.collectors:
-            if c.pantograph != p:
-                continue
-            wp = sy.catenary.wire_point(sy.collector_x(c, t))
-            up.append(wp.weights_v @ st.u[wp.dofs_v])
-            vel.append(wp.weights_v @ st.v[wp.dofs_v])
-        return np.array(up), np.array(vel)
-
-    def _state_info(self, ep: _Episode, true: dict) -> dict:
+    def _state_info(self, ep: Episode, true: dict) -> dict:
         n_p, nc = self.n_pantographs, self.n_collectors
         t = ep.entry.stepper.t_s
         fc = true["contact_N"].reshape(n_p, nc)
@@ -720,7 +593,8 @@ class PantographEnv(gym.Env):
         ep.command_N = cmd.copy()
         error = None
         i0 = ep.n_rec
-        filtering = self._filtering
+        sensing = self.sensing
+        filtering = sensing.filtering
         step_pan = _pantograph_step(st)
         n_f = n - entry.system.catenary.n_dof if step_pan is not None else n
         for _ in range(self.n_substeps):
@@ -738,19 +612,18 @@ class PantographEnv(gym.Env):
                 break
             i = ep.n_rec
             ep.rec_t[i] = st.t_s
-            ep.rec_Fc[i] = st.lam_c if entry.flat else self._contact_force(entry)
+            ep.rec_Fc[i] = st.lam_c if entry.flat else sensing.contact_force(entry)
             ep.rec_act[i] = f_act
             ep.n_rec = i + 1
             if filtering:
-                true = self._sense(entry, f_act, ep.rec_Fc[i])
-                for g in SENSOR_GROUPS:
-                    ep.filt[g] += self._gains[g] * (true[g] - ep.filt[g])
+                true = sensing.sense(entry, f_act, ep.rec_Fc[i])
+                sensing.filter_step(ep.filt, true)
         i1 = ep.n_rec
         ep.rec_F[i0:i1] = ep.rec_Fc[i0:i1].reshape(i1 - i0, n_p, nc).sum(axis=2)
         if not (filtering and error is None):  # (filtering: the last substep sensed this state already)
-            true = self._sense(entry, ep.rec_act[i1 - 1], ep.rec_Fc[i1 - 1])
+            true = sensing.sense(entry, ep.rec_act[i1 - 1], ep.rec_Fc[i1 - 1])
         if not filtering:
-            ep.filt = {g: true[g].copy() for g in SENSOR_GROUPS}
+            ep.filt = sensing.filter_start(true)
         ep.k += 1
         terminated = error is not None
         truncated = (not terminated) and ep.k >= ep.n_steps
@@ -766,12 +639,12 @@ class PantographEnv(gym.Env):
             self.actuator_params.max_force_N, a, ep.prev_action, ep.target_N,
             steps_left=ep.n_steps - ep.k + 1 if terminated else 0, failed=terminated)
         reward = total_reward(terms)
-        meas = self._measure(ep)
+        meas = sensing.measure(ep.filt, self.np_random)
         ep.prev_action = a.copy()
         if self.action_history_len:
             ep.act_hist[1:] = ep.act_hist[:-1].copy()
             ep.act_hist[0] = a
-        obs = self._observation(ep, meas, true)
+        obs = sensing.observation(ep, meas, true)
         if self.history_len:
             ep.ft_hist[1:] = ep.ft_hist[:-1].copy()
             ep.ft_hist[0] = meas["force_N"]
@@ -784,23 +657,9 @@ class PantographEnv(gym.Env):
         if terminated:
             info["error"] = error
         if truncated:
-            info["episode_metrics"] = self._episode_metrics(ep)
+            info["episode_metrics"] = ep.metrics(self.start_m, self.offsets_m, self.section_m,
+                                                 self.scenario.band_hz)
         return obs, reward, terminated, truncated, info
-
-    def _episode_metrics(self, ep: _Episode) -> dict:
-        n = ep.n_rec
-        t = ep.rec_t[:n]
-        out = {k: np.zeros(self.n_pantographs) for k in
-               ("mean_N", "std_N", "stat_max_N", "stat_min_N", "max_N", "min_N", "loss_pct", "actuator_rms_N")}
-        x0, x1 = self.section_m
-        for p, off in enumerate(self.offsets_m):
-            x = self.start_m - off + ep.entry.system.speed_m_s * t
-            stats = force_statistics(t, ep.rec_F[:n, p], x, self.section_m, self.scenario.band_hz)
-            for key, value in stats.to_dict().items():
-                out[key][p] = value
-            inside = (x >= x0) & (x <= x1)
-            out["actuator_rms_N"][p] = float(np.sqrt(np.mean(ep.rec_act[:n, p][inside] ** 2)))
-        return out
 
     # ------------------------------------------------------------------ rendering
     def render(self):

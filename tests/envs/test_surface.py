@@ -45,7 +45,7 @@ def test_default_draws_nothing_extra_and_equals_explicit_off():
     ref = np.random.default_rng(3)
     v, up = ref.uniform(300.0, 360.0), ref.uniform(0.9, 1.1)
     after_draws = ref.bit_generator.state
-    ref.standard_normal(len(default._noisy))
+    ref.standard_normal(len(default.sensing.noisy))
     assert (info["speed_kmh"], info["uplift_scale"]) == (v, up)
     assert default.np_random.bit_generator.state == ref.bit_generator.state
     assert "irregularity_seed" not in info and "surface_irregularity" not in info
@@ -53,7 +53,7 @@ def test_default_draws_nothing_extra_and_equals_explicit_off():
     _, info_on = on.reset(seed=3)
     ref.bit_generator.state = after_draws
     assert info_on["irregularity_seed"] == int(ref.integers(0, SEED_MAX, endpoint=True))
-    ref.standard_normal(len(on._noisy))
+    ref.standard_normal(len(on.sensing.noisy))
     assert on.np_random.bit_generator.state == ref.bit_generator.state
     assert (info_on["speed_kmh"], info_on["uplift_scale"]) == (v, up)
     # None is the default: the same episodes bit for bit, random actions and noise included

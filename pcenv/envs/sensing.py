@@ -1,0 +1,130 @@
+"""The environments' sensors and observation: the one owner of what is sensed, how it is filtered
+and noised, and how it is laid out, scaled and clipped into the observation vector.
+
+Signals (per pantograph): the strip-to-frame force F_t = F_c - M_t a of each collector, the
+collectors' vertical accelerations, the frame's displacement and velocity, the applied actuator
+force (the sensor groups of :data:`pcenv.envs.observation.SENSOR_GROUPS`); each group low-passed at
+its cutoff (at the solver rate) and noised with its std at every control step. The layout is
+:func:`pcenv.envs.observation.observation_entries`; the privileged mode adds the true contact force
+and the contact wire's uplift and velocity under each collector.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pcenv.envs.observation import SENSOR_GROUPS, lowpass_gain, observation_entries, scale_and_clip
+
+
+class Sensing:
+    """Sensors and observation layout of one environment (fixed at construction)."""
+
+    def __init__(self, n_pantographs: int, n_collectors: int, history_len: int, action_history_len: int,
+                 max_force_N: float, privileged: bool, noise_std: dict, noise_scale: float,
+                 cutoff_hz: dict, dt_s: float, start_m: float, offsets_m: tuple, span_m: float):
+        self.n_pantographs, self.n_collectors = n_pantographs, n_collectors
+        self.privileged = privileged
+        self.start_m, self.offsets_m, self.span_m = start_m, tuple(offsets_m), span_m
+        self.entries = observation_entries(n_pantographs, n_collectors, history_len, action_history_len,
+                                           max_force_N, privileged)
+        e = self.entries
+        self.scale = np.array([x.scale for x in e])
+        self.low = np.array([x.low for x in e])
+        self.high = np.array([x.high for x in e])
+        std = np.array([noise_std[x.group] if x.group else 0.0 for x in e])
+        self.noisy = np.flatnonzero([x.group is not None for x in e])
+        self.noise_std = std[self.noisy] * noise_scale
+        self.gains = {g: lowpass_gain(cutoff_hz[g], dt_s) for g in SENSOR_GROUPS}
+        self.filtering = any(k < 1.0 for k in self.gains.values())
+
+    @property
+    def names(self) -> list[str]:
+        return [x.name for x in self.entries]
+
+    # ---- the true signals
+    @staticmethod
+    def contact_force(entry) -> np.ndarray:
+        """Vertical contact force of every collector now: the normal force times the normal's
+        vertical component (1 for flat contacts), as pcenv's results record it."""
+        st = entry.stepper
+        lam = np.array(st.lam_c, dtype=float)
+        if entry.flat:
+            return lam
+        return lam * st.contact_normal[:, 1]
+
+    def sense(self, entry, actuator_N: np.ndarray, contact_N: np.ndarray | None = None) -> dict:
+        """True sensor signals now (before bandwidth and noise), and the contact forces."""
+        st = entry.stepper
+        lam = self.contact_force(entry) if contact_N is None else np.array(contact_N, dtype=float)
+        u, v, a = st.u, st.v, st.a
+        acc, disp, vel = [], [], []
+        for p in entry.pans:
+            sl = slice(p.off, p.off + p.n)
+            acc.append(p.rows @ a[sl])
+            disp.append(p.frame @ u[sl])
+            vel.append(p.frame @ v[sl])
+        acc = np.concatenate(acc)
+        return {"force_N": lam - entry.mass * acc, "accel_ms2": acc, "frame_disp_m": np.array(disp),
+                "frame_vel_ms": np.array(vel), "actuator_N": np.asarray(actuator_N, dtype=float).copy(),
+                "contact_N": lam.copy()}
+
+    # ---- bandwidth and noise
+    def filter_start(self, true: dict) -> dict:
+        """The low-pass states at the start of an episode: the signals themselves."""
+        return {g: true[g].copy() for g in SENSOR_GROUPS}
+
+    def filter_step(self, filt: dict, true: dict) -> None:
+        """One solver step of every group's first-order low-pass, in place."""
+        for g in SENSOR_GROUPS:
+            filt[g] += self.gains[g] * (true[g] - filt[g])
+
+    def measure(self, filt: dict, rng) -> dict:
+        """Filtered signals plus Gaussian noise (one draw per noisy entry, every call)."""
+        z = rng.standard_normal(len(self.noisy))
+        meas = {g: filt[g].copy() for g in SENSOR_GROUPS}
+        noise = self.noise_std * z
+        # noise is laid out like the noisy observation entries: per pantograph F_t, a, disp, vel, actuator
+        nc, k = self.n_collectors, 0
+        for p in range(self.n_pantographs):
+            c = slice(p * nc, (p + 1) * nc)
+            meas["force_N"][c] += noise[k:k + nc]
+            meas["accel_ms2"][c] += noise[k + nc:k + 2 * nc]
+            meas["frame_disp_m"][p] += noise[k + 2 * nc]
+            meas["frame_vel_ms"][p] += noise[k + 2 * nc + 1]
+            meas["actuator_N"][p] += noise[k + 2 * nc + 2]
+            k += 2 * nc + 3
+        return meas
+
+    # ---- the observation vector
+    def observation(self, ep, meas: dict, true: dict) -> np.ndarray:
+        entry, nc = ep.entry, self.n_collectors
+        sy, st = entry.system, entry.stepper
+        t = st.t_s
+        parts = []
+        for p in range(self.n_pantographs):
+            c = slice(p * nc, (p + 1) * nc)
+            x = self.start_m - self.offsets_m[p] + sy.speed_m_s * t
+            ph = 2.0 * math.pi * (x % self.span_m) / self.span_m
+            parts += [meas["force_N"][c], meas["accel_ms2"][c],
+                      [meas["frame_disp_m"][p], meas["frame_vel_ms"][p], meas["actuator_N"][p],
+                       ep.speed_kmh, math.sin(ph), math.cos(ph)],
+                      ep.ft_hist[:, c].ravel(), ep.act_hist[:, p]]
+            if self.privileged:
+                parts += [true["contact_N"][c], *self.wire_state(entry, p, t)]
+        raw = np.concatenate([np.asarray(q, dtype=float).ravel() for q in parts])
+        return scale_and_clip(raw, self.scale, self.low, self.high)
+
+    @staticmethod
+    def wire_state(entry, p: int, t: float):
+        """Contact-wire uplift and vertical velocity under each collector of pantograph ``p``."""
+        sy, st = entry.system, entry.stepper
+        up, vel = [], []
+        for c in sy.collectors:
+            if c.pantograph != p:
+                continue
+            wp = sy.catenary.wire_point(sy.collector_x(c, t))
+            up.append(wp.weights_v @ st.u[wp.dofs_v])
+            vel.append(wp.weights_v @ st.v[wp.dofs_v])
+        return np.array(up), np.array(vel)
