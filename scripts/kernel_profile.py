@@ -34,7 +34,7 @@ def run(args: list[str]) -> None:
 
     from pcenv.config import load_scenario
     from pcenv.simulation import build_system, modal_options
-    from pcenv.solver import modal_kernel
+    from pcenv.solver.modal import kernel as modal_kernel
     from pcenv.solver.modal import ModalStepper
 
     name, overrides = (args[0], args[1:]) if args else ("en50318", ["speed_kmh=300"])

@@ -15,7 +15,7 @@ import time
 import numpy as np
 from numba import njit
 
-from pcenv.solver.modal_ops import FM
+from pcenv.solver.modal.ops import FM
 
 
 @njit(fastmath=FM)

@@ -78,7 +78,7 @@ def test_strip_notices_keeps_every_other_line():
 @pytest.mark.parametrize("index, announced", [({}, True), ({"sig": "entry"}, False)])
 def test_the_kernel_compilation_is_announced_only_without_a_usable_disk_cache(monkeypatch, capsys, index,
                                                                              announced):
-    from pcenv.solver import modal
+    from pcenv.solver.modal import stepper as modal
 
     fake_file = types.SimpleNamespace(_load_index=lambda: index)
     fake = types.SimpleNamespace(signatures=[], _cache=types.SimpleNamespace(_cache_file=fake_file,

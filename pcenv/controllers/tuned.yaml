@@ -1,6 +1,305 @@
 # Gains written by `pcenv tune` (pcenv/evaluation/tuning.py); do not edit by hand.
 pcenv/DoublePantograph-v0:
+  frame:
+    repetitive:
+      _tuned:
+        command: pcenv tune --env pcenv/DoublePantograph-v0 --controller repetitive --env-kwarg actuator.location=frame
+          --out /work/main/runs/tuned-double-repetitive-frame.yaml
+        date: '2026-12-21'
+        env_kwargs:
+          actuator:
+            location: frame
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.18032625741968789
+        objective: 0.8525550970533063
+        passive_std_N:
+        - 36.42353618824809
+        - 31.09056340186264
+        - 54.72122871377563
+        - 55.891758347778556
+        - 69.67779881250253
+        - 72.80008329197194
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: frame
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 2
+          n_spans: 17
+          pantograph: hybrid
+          parameters_sha256: 22ef63464aedbb73
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.6722288396336183
+      cutoff_hz: 20.0
+      harmonics: 12
+      kp: 0.016389409574477876
+      leak: 0.0
+      max_hz: 10.269571465216357
+      min_gain: 0.05
+      mu: 0.0024288947966077013
+      response_hz:
+      - 0.5
+      - 1.0
+      - 1.5
+      - 2.0
+      - 3.0
+      - 4.0
+      - 5.0
+      - 6.0
+      - 7.0
+      - 8.0
+      - 9.0
+      - 10.0
+      - 11.0
+      - 12.0
+      - 13.0
+      - 14.0
+      - 16.0
+      - 18.0
+      - 20.0
+      - 22.0
+      - 25.0
+      response_im:
+      - - -0.3065724445351117
+        - -0.402225290216357
+        - -0.6327972507216952
+        - -0.8973593245752725
+        - -0.9436610147232358
+        - -0.6641467200963627
+        - -0.9062227854966102
+        - -0.10749597275200606
+        - 0.2755304920017331
+        - 0.397849579250272
+        - 0.3910022104436969
+        - 0.4450822544099185
+        - 0.6180949462746278
+        - 0.45848943842520856
+        - -0.36691713411554777
+        - -0.1692699144542487
+        - -0.06111878145350985
+        - -0.01558978392403388
+        - -0.0056532522651278685
+        - -0.0019220473392296243
+        - 0.0001929158687514572
+      - - -0.33440412076753834
+        - -0.24576656024568672
+        - -0.9432144595464909
+        - -1.2162147485341783
+        - -1.3008831502207638
+        - -0.8945904963642726
+        - -0.8093525272353631
+        - -0.11163197133907617
+        - 0.3104737343283764
+        - 0.3363809950521306
+        - 0.45941886238869767
+        - 0.49661411468313005
+        - 0.5524034724231341
+        - 0.48455491186811167
+        - -0.31639851200846025
+        - -0.10868901431695645
+        - -0.056146671019981644
+        - -0.014474708498215999
+        - -0.007900429097247292
+        - -0.0009072236893252475
+        - -0.0008805896154722274
+      response_re:
+      - - 1.0312765967840873
+        - 0.8292342136201682
+        - 0.8746925474778202
+        - 0.5836726023565127
+        - 0.1309986309537589
+        - -0.4973437504166336
+        - -0.7544576437345084
+        - -0.889157874272571
+        - -0.612866190546598
+        - -0.4110569961252668
+        - -0.20529576162234467
+        - -0.15835717273427974
+        - 0.1012024543115735
+        - 1.0023259388022159
+        - 0.234718142506519
+        - 0.03265675124164411
+        - -0.0178844114208424
+        - -0.015589067842987194
+        - -0.008543720547061796
+        - -0.005763050715626619
+        - -0.002860271745038086
+      - - 1.0505262791345933
+        - 0.623398724147137
+        - 0.622197520281353
+        - 0.806589681190161
+        - 0.25761344581605017
+        - -0.4346187199490187
+        - -0.8802198672128482
+        - -0.839972344425223
+        - -0.6540161041301413
+        - -0.37401940658065624
+        - -0.18873284957080838
+        - -0.06951609335444273
+        - -0.017197445866437656
+        - 1.01365490060844
+        - 0.0799642232538422
+        - -0.04682337127229228
+        - -0.03510197576931898
+        - -0.023310540926189883
+        - -0.007955128196122804
+        - -0.005957008809804169
+        - -0.003017087029246512
+    skyhook:
+      _tuned:
+        command: pcenv tune --env pcenv/DoublePantograph-v0 --controller skyhook --env-kwarg actuator.location=frame
+          --out /work/main/runs/tuned-double-skyhook-frame.yaml
+        date: '2026-12-21'
+        env_kwargs:
+          actuator:
+            location: frame
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.12893770186553025
+        objective: 0.7807689533747132
+        passive_std_N:
+        - 36.42353618824809
+        - 31.09056340186264
+        - 54.72122871377563
+        - 55.891758347778556
+        - 69.67779881250253
+        - 72.80008329197194
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: frame
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 2
+          n_spans: 17
+          pantograph: hybrid
+          parameters_sha256: 22ef63464aedbb73
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.651831251509183
+      c_Ns_m: 376.9411094143322
+      k_N_m: 16.43100102088857
   head:
+    pid:
+      _tuned:
+        command: pcenv tune --env pcenv/DoublePantograph-v0 --controller pid --env-kwarg actuator.location=head
+          --out /work/main/runs/tuned-double-pid-head.yaml
+        date: '2026-12-21'
+        env_kwargs:
+          actuator:
+            location: head
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.5831323808586936
+        objective: 1.4180104903552417
+        passive_std_N:
+        - 36.42353618824809
+        - 31.09056340186264
+        - 54.72122871377563
+        - 55.891758347778556
+        - 69.67779881250253
+        - 72.80008329197194
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: head
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 2
+          n_spans: 17
+          pantograph: hybrid
+          parameters_sha256: 22ef63464aedbb73
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.8348781094965482
+      cutoff_hz: 91.55259899264959
+      kd: 0.004986049678946055
+      ki: 0.09236365695650714
+      kp: 0.5212542345047941
     repetitive:
       _tuned:
         command: pcenv tune --env pcenv/DoublePantograph-v0 --controller repetitive --env-kwarg actuator.location=head
@@ -175,6 +474,67 @@ pcenv/DoublePantograph-v0:
         - -0.2921292093070822
         - -0.2910349016584324
         - -0.333605249363
+    skyhook:
+      _tuned:
+        command: pcenv tune --env pcenv/DoublePantograph-v0 --controller skyhook --env-kwarg actuator.location=head
+          --out /work/main/runs/tuned-double-skyhook-head.yaml
+        date: '2026-12-21'
+        env_kwargs:
+          actuator:
+            location: head
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.3768668385070659
+        objective: 1.2618679982103376
+        passive_std_N:
+        - 36.42353618824809
+        - 31.09056340186264
+        - 54.72122871377563
+        - 55.891758347778556
+        - 69.67779881250253
+        - 72.80008329197194
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: head
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 2
+          n_spans: 17
+          pantograph: hybrid
+          parameters_sha256: 22ef63464aedbb73
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.8794229684761854
+      c_Ns_m: 100.0
+      k_N_m: 300.0
 pcenv/Pantograph-v0:
   frame:
     lqg:

@@ -1,6 +1,6 @@
 """On-disk cache of reusable solver data (modal models), keyed by a hash of their inputs.
 
-The key is computed from the matrices themselves (see :func:`pcenv.solver.modal_model.model_key`),
+The key is computed from the matrices themselves (see :func:`pcenv.solver.modal.model.model_key`),
 so any changed parameter gives a new key and a stale entry is never reused. Entries are
 ``.npz`` files written atomically; a damaged or unreadable entry is rebuilt. The folder is
 ``$PCENV_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/pcenv`` or ``~/.cache/pcenv``. It is kept under

@@ -18,8 +18,8 @@ from pcenv.errors import SimulationError
 from pcenv.simulation import build_system, simulate
 from pcenv.solver import cache as cache_mod
 from pcenv.solver.modal import ModalStepper, integrate_modal
-from pcenv.solver.modal_basis import compute_modes, eigenvalues_below
-from pcenv.solver.modal_model import model_key
+from pcenv.solver.modal.basis import compute_modes, eigenvalues_below
+from pcenv.solver.modal.model import model_key
 from tests.conftest import QUICK
 
 # each solver at its own step (solver.dt_s: null): the reference at 0.5 ms, the modal solver at 1 ms

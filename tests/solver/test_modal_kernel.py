@@ -1,4 +1,4 @@
-"""Parts of the modal solver's compiled step (pcenv/solver/modal_kernel.py, modal_ops.py): what it
+"""Parts of the modal solver's compiled step (pcenv/solver/modal/kernel.py, modal_ops.py): what it
 skips must not change what it computes."""
 
 from __future__ import annotations
@@ -8,9 +8,9 @@ import pytest
 
 from pcenv.config.bundled import load_scenario
 from pcenv.simulation import build_system
-from pcenv.solver import modal as modal_mod
+from pcenv.solver.modal import stepper as modal_mod
 from pcenv.solver.modal import ModalStepper, integrate_modal
-from pcenv.solver.modal_ops import solve_in_place
+from pcenv.solver.modal.ops import solve_in_place
 
 SEED_QUICK = ["catenary.mesh.element_length_m=0.5", "end_m=260", "section_m=[100, 250]"]
 
@@ -71,7 +71,7 @@ def test_far_supports_are_interpolated_and_near_ones_exact(monkeypatch):
 
 
 def test_a_singular_pantograph_mass_falls_back_to_hht_with_a_warning(monkeypatch):
-    from pcenv.solver import modal_propagator
+    from pcenv.solver.modal import propagator as modal_propagator
 
     def singular(*_):
         raise np.linalg.LinAlgError("the mass matrix is singular")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from pcenv.solver.modal_propagator import coefficients, exact_coefficients, hht_coefficients
+from pcenv.solver.modal.propagator import coefficients, exact_coefficients, hht_coefficients
 
 F_HZ = np.array([0.3, 1.0, 10.0, 100.0, 250.0, 1000.0])
 
@@ -113,7 +113,7 @@ def test_coupled_system_step_follows_an_accurate_ode_solution():
     per-mode coefficients."""
     from scipy.integrate import solve_ivp
 
-    from pcenv.solver.modal_propagator import exact_state_step
+    from pcenv.solver.modal.propagator import exact_state_step
 
     M = np.array([[2.0, 0.1, 0.0], [0.1, 1.0, 0.0], [0.0, 0.0, 0.5]])
     K = np.array([[3e4, -1e4, 0.0], [-1e4, 2e4, -5e3], [0.0, -5e3, 8e4]])

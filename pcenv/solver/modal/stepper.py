@@ -4,7 +4,7 @@ Formulation. The catenary's free DOFs are ``u = Phi q + R f``: mass-normalised m
 ``cutoff_hz`` (Rayleigh damping is diagonal in them) plus the quasi-static response of the
 omitted modes to this step's interface forces ``f`` (the residual flexibility R, kept where
 the interfaces are). Each mode, and the pantographs in their physical DOFs, are advanced by
-``scheme`` (:mod:`pcenv.solver.modal_propagator`): ``exact``, the closed-form step for a force
+``scheme`` (:mod:`pcenv.solver.modal.propagator`): ``exact``, the closed-form step for a force
 linear over the step, or ``hht``, the reference's HHT-alpha constants (a mode then evolves
 exactly as in the reference integrator). In every step the contact forces and the
 slack-dropper corrections are solved exactly by the same active-set iteration as in
@@ -36,11 +36,11 @@ import numpy as np
 
 from pcenv.errors import ConfigError, SimulationError
 from pcenv.notice import notice
-from pcenv.solver import modal_kernel as kern
+from pcenv.solver.modal import kernel as kern
 from pcenv.solver.cache import cached_arrays
-from pcenv.solver.modal_model import CatenaryModalModel, build_modal_model, model_key
-from pcenv.solver.modal_propagator import SCHEMES, coefficients, exact_state_step
-from pcenv.solver.modal_surface import surface_table
+from pcenv.solver.modal.model import CatenaryModalModel, build_modal_model, model_key
+from pcenv.solver.modal.propagator import SCHEMES, coefficients, exact_state_step
+from pcenv.solver.modal.surface import surface_table
 from pcenv.solver.result import RawHistory
 from pcenv.solver.system import CoupledSystem, check_time_step
 

@@ -25,7 +25,7 @@ import scipy.sparse as sp
 
 from pcenv.catenary.model import CatenaryModel
 from pcenv.numerics.linalg import SPDFactor
-from pcenv.solver.modal_basis import ModeBlock, compute_modes
+from pcenv.solver.modal.basis import ModeBlock, compute_modes
 
 DOF_TYPES = ("v", "rv", "w", "rw", "u")
 FORMAT_VERSION = 2

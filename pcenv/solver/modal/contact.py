@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from pcenv.solver.modal_ops import FM, row_dot
+from pcenv.solver.modal.ops import FM, row_dot
 
 ERR_OFF_STRIP, ERR_OFF_LINE = 4, 5
 

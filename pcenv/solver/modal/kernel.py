@@ -1,11 +1,11 @@
 """Compiled step of the modal solver (numba; ``NUMBA_DISABLE_JIT=1`` runs the same code as Python).
 
 One call advances the coupled system by ``n_steps`` steps: the catenary's modes (closed form or
-HHT-alpha, :mod:`pcenv.solver.modal_propagator`), the pantographs' physical DOFs (HHT-alpha),
+HHT-alpha, :mod:`pcenv.solver.modal.propagator`), the pantographs' physical DOFs (HHT-alpha),
 and the exact active-set solution of contact and slack droppers, as
 :class:`pcenv.solver.reference.ReferenceStepper` does it on the full model (see
 :mod:`pcenv.solver.modal` for the formulation; the passes over the modes are in
-:mod:`pcenv.solver.modal_ops`, the contact geometry in :mod:`pcenv.solver.modal_contact`). Arrays are grouped in tuples
+:mod:`pcenv.solver.modal.ops`, the contact geometry in :mod:`pcenv.solver.modal.contact`). Arrays are grouped in tuples
 built by :mod:`pcenv.solver.modal`: ``cat`` (line geometry), ``mod`` (modal catenary),
 ``pan`` (pantograph matrices), ``col`` (collectors), ``st`` (state, updated in place),
 ``wk`` (work arrays) and ``rec`` (records).
@@ -16,11 +16,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from pcenv.solver import modal_contact as _contact
-from pcenv.solver import modal_ops as _ops
+from pcenv.solver.modal import contact as _contact
+from pcenv.solver.modal import ops as _ops
 from pcenv.solver.jit_cache import flush_if_changed
-from pcenv.solver.modal_contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal_ops import (FM, axpy, dot, dot3, dot4, newmark, predict, predict1, predict4, project, row_dots,
+from pcenv.solver.modal.contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
+from pcenv.solver.modal.ops import (FM, axpy, dot, dot3, dot4, newmark, predict, predict1, predict4, project, row_dots,
                                     row_axpy, row_dot, solve_in_place, update, update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
@@ -139,7 +139,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cat, mod, pan, col, st, wk, rec, f
                     fex_p[col_off[j] + i] -= mu[j] * lam_c[j] * rows[0, i]
             # modal projection of the contact vector
             project(ne, ent_node[j], ent_type[j], ent_w[j], phic[j], type_m0, type_width, type_ptr, phi_rows)
-        # --- predictor (no interface forces of this step; see pcenv.solver.modal_propagator)
+        # --- predictor (no interface forces of this step; see pcenv.solver.modal.propagator)
         # modes of a block that has never been forced are at rest and stay there: skipped
         for j in range(nc):
             sm[j] = 0.0
