@@ -237,6 +237,71 @@ pcenv/DoublePantograph-v0:
       c_Ns_m: 376.9411094143322
       k_N_m: 16.43100102088857
   head:
+    lqg:
+      _tuned:
+        command: pcenv tune --env pcenv/DoublePantograph-v0 --controller lqg --env-kwarg actuator.location=head
+          --out /work/main/runs/tuned-double-lqg-head.yaml
+        date: '2026-12-21'
+        env_kwargs:
+          actuator:
+            location: head
+          surface_irregularity:
+            bump_height_m:
+            - 0.002
+            - 0.008
+            bump_length_m:
+            - 0.5
+            - 2.0
+            n_bumps:
+            - 0
+            - 2
+            profile_rms_m:
+            - 0.0
+            - 0.002
+          tension_scale:
+          - 0.95
+          - 1.05
+          tension_scale_levels: 3
+          uplift_scale:
+          - 0.9
+          - 1.1
+        loss_pct: 0.2393590699704543
+        objective: 0.8146638496331794
+        passive_std_N:
+        - 36.42353618824809
+        - 31.09056340186264
+        - 54.72122871377563
+        - 55.891758347778556
+        - 69.67779881250253
+        - 72.80008329197194
+        plant:
+          actuator:
+            delay_s: 0.005
+            lag_s: 0.005
+            location: head
+            max_force_N: 150.0
+            rate_limit_N_s: null
+          catenary: seed
+          control_dt_s: 0.002
+          dt_s: 0.001
+          n_pantographs: 2
+          n_spans: 17
+          pantograph: hybrid
+          parameters_sha256: 22ef63464aedbb73
+        seeds:
+        - 0
+        - 1
+        speeds_kmh:
+        - 270.0
+        - 330.0
+        - 390.0
+        std_ratio: 0.5753047796627251
+      modes: 3
+      q_force: 1.0
+      r_force: 0.07079501320869497
+      wire_memory_s: 2.2888149748162383
+      wire_noise_m: 0.009809114575979527
+      wire_stiffness_N_m: 0.0
     pid:
       _tuned:
         command: pcenv tune --env pcenv/DoublePantograph-v0 --controller pid --env-kwarg actuator.location=head

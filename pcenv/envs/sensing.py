@@ -36,6 +36,14 @@ class Sensing:
         std = np.array([noise_std[x.group] if x.group else 0.0 for x in e])
         self.noisy = np.flatnonzero([x.group is not None for x in e])
         self.noise_std = std[self.noisy] * noise_scale
+        # where each noisy entry's draw goes: (group, index in the group's signal), read off the layout
+        # (within a group the entries run pantograph by pantograph, collector by collector)
+        count = {g: 0 for g in SENSOR_GROUPS}
+        self.noise_slots = []
+        for i in self.noisy:
+            g = e[i].group
+            self.noise_slots.append((g, count[g]))
+            count[g] += 1
         self.gains = {g: lowpass_gain(cutoff_hz[g], dt_s) for g in SENSOR_GROUPS}
         self.filtering = any(k < 1.0 for k in self.gains.values())
 
@@ -84,17 +92,8 @@ class Sensing:
         """Filtered signals plus Gaussian noise (one draw per noisy entry, every call)."""
         z = rng.standard_normal(len(self.noisy))
         meas = {g: filt[g].copy() for g in SENSOR_GROUPS}
-        noise = self.noise_std * z
-        # noise is laid out like the noisy observation entries: per pantograph F_t, a, disp, vel, actuator
-        nc, k = self.n_collectors, 0
-        for p in range(self.n_pantographs):
-            c = slice(p * nc, (p + 1) * nc)
-            meas["force_N"][c] += noise[k:k + nc]
-            meas["accel_ms2"][c] += noise[k + nc:k + 2 * nc]
-            meas["frame_disp_m"][p] += noise[k + 2 * nc]
-            meas["frame_vel_ms"][p] += noise[k + 2 * nc + 1]
-            meas["actuator_N"][p] += noise[k + 2 * nc + 2]
-            k += 2 * nc + 3
+        for (g, i), n in zip(self.noise_slots, (self.noise_std * z).tolist()):
+            meas[g][i] += n
         return meas
 
     # ---- the observation vector
