@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import sys
 from pathlib import Path
 
@@ -351,9 +352,10 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGTERM, _terminate)
     from pcenv.notice import LOGGER
 
-    level = LOGGER.level
-    if getattr(args, "quiet", False):  # no first-run notices either (pcenv/notice.py)
+    level, quiet_env = LOGGER.level, os.environ.get("PCENV_QUIET")
+    if getattr(args, "quiet", False):  # no first-run notices either, in worker processes too (pcenv/notice.py)
         LOGGER.setLevel(logging.WARNING)
+        os.environ["PCENV_QUIET"] = "1"
     try:
         return args.func(args)
     except PcenvError as exc:
@@ -366,6 +368,10 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     finally:
         LOGGER.setLevel(level)
+        if quiet_env is None:
+            os.environ.pop("PCENV_QUIET", None)
+        else:
+            os.environ["PCENV_QUIET"] = quiet_env
 
 
 if __name__ == "__main__":

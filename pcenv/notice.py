@@ -4,13 +4,15 @@ Both are built once and then cached on disk, but the first time they take up to 
 with nothing else to show. A notice says what is being done and where the result is kept. Notices
 are INFO records of the ``pcenv`` logger: where logging is configured they go where it says; where
 it is not (the common case: a script, a notebook, the command line), they are written to stderr as
-lines starting with :data:`PREFIX`. ``pcenv ... --quiet`` and ``logging.getLogger("pcenv").setLevel
-(logging.WARNING)`` silence them.
+lines starting with :data:`PREFIX`. ``pcenv ... --quiet`` (which sets ``PCENV_QUIET=1`` for its
+worker processes too), ``PCENV_QUIET=1`` and ``logging.getLogger("pcenv").setLevel(logging.WARNING)``
+silence them.
 """
 
 from __future__ import annotations
 
 import logging
+import os
 import sys
 
 PREFIX = "[pcenv] "
@@ -43,7 +45,10 @@ if LOGGER.level == logging.NOTSET:
 
 
 def notice(message: str) -> None:
-    """Report slow first-time work (one line)."""
+    """Report slow first-time work (one line); nothing where ``PCENV_QUIET`` is set (``--quiet``
+    sets it, so worker processes of a quiet command stay quiet too)."""
+    if os.environ.get("PCENV_QUIET", "") not in ("", "0"):
+        return
     LOGGER.info(message)
 
 

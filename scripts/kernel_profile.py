@@ -45,7 +45,7 @@ def run(args: list[str]) -> None:
     lib = next(iter(modal_kernel.run_steps.overloads.values())).library
     syms = {f.name: lib.get_pointer_to_function(f.name) for f in lib.get_defined_functions()}
     syms = {k: v for k, v in syms.items() if v}
-    main = [v for k, v in syms.items() if "modal_kernel9run_steps" in k and not k.startswith(("cpython", "cfunc"))]
+    main = [v for k, v in syms.items() if "6kernel9run_steps" in k and not k.startswith(("cpython", "cfunc"))]
     after = sorted(v for v in syms.values() if v > main[0])
     open(CODE, "wb").write(ctypes.string_at(main[0], after[0] - main[0]))
     with open(SYMS, "w") as fh:
@@ -62,7 +62,7 @@ def report() -> None:
     syms = json.load(open(SYMS))
     items = sorted((v, k) for k, v in syms.items())
     starts = [v for v, _ in items]
-    main = [v for v, k in items if "modal_kernel9run_steps" in k and not k.startswith(("cpython", "cfunc"))][0]
+    main = [v for v, k in items if "6kernel9run_steps" in k and not k.startswith(("cpython", "cfunc"))][0]
     by_fn, spots = collections.Counter(), collections.Counter()
     for line in sys.stdin:
         ip = int(line.strip(), 16)

@@ -6,6 +6,9 @@ unit may import its own modules and those of lower layers only. ``pcenv/__init__
 public API) and the command line sit on top. Two rules inside the solver: the modal solver does not
 import the reference solver, and the one builder of systems and steppers is the only solver module
 that imports both solvers.
+
+Imports by string (the lazy names of ``pcenv/__init__.py``, the environments' entry points) are not
+seen; they sit at the top layer or name modules of the environments' layer.
 """
 
 from __future__ import annotations

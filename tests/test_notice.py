@@ -32,8 +32,8 @@ def test_a_cold_cache_announces_the_modal_basis_and_a_warm_one_is_silent(tmp_pat
     cache2 = tmp_path / "cache2"
     first = _simulate(tmp_path, cache2)
     assert first.returncode == 0, first.stderr
-    notes = [line for line in first.stderr.splitlines() if line.startswith(nt.PREFIX)]
-    assert len(notes) == 1, first.stderr
+    notes = [line for line in first.stderr.splitlines() if line.startswith(nt.PREFIX) and "modal basis" in line]
+    assert len(notes) == 1, first.stderr  # (a kernel-compilation notice may come too, where numba cannot cache)
     assert "building the modal basis of the en50318 catenary (4 spans" in notes[0]
     assert str(cache2 / "modal") in notes[0] and "once" in notes[0]
     again = _simulate(tmp_path, cache2)
@@ -68,6 +68,37 @@ def test_quiet_silences_and_restores(capsys, monkeypatch):
         nt.quiet(False)
     nt.notice("shown")
     assert capsys.readouterr().err == nt.PREFIX + "shown\n"
+
+
+def test_the_environment_variable_silences_worker_processes(capsys, monkeypatch):
+    monkeypatch.setattr(logging.getLogger(), "handlers", [])
+    monkeypatch.setenv("PCENV_QUIET", "1")
+    nt.notice("hidden")
+    assert capsys.readouterr().err == ""
+    monkeypatch.setenv("PCENV_QUIET", "0")
+    nt.notice("shown")
+    assert capsys.readouterr().err == nt.PREFIX + "shown\n"
+
+
+def test_quiet_on_the_command_line_reaches_child_processes(monkeypatch):
+    from pcenv.cli import main
+
+    monkeypatch.delenv("PCENV_QUIET", raising=False)
+    seen = {}
+
+    def probe(args):
+        seen["env"] = os.environ.get("PCENV_QUIET")
+        return 0
+
+    import pcenv.cli as cli
+
+    parser = cli.build_parser()
+    monkeypatch.setattr(cli, "build_parser", lambda: parser)
+    for action in parser._subparsers._group_actions[0].choices.values():
+        action.set_defaults(func=probe)
+    assert main(["simulate", "en50318", "--quiet"]) == 0
+    assert seen["env"] == "1" and "PCENV_QUIET" not in os.environ  # set for the command, restored after
+    assert main(["simulate", "en50318"]) == 0 and seen["env"] is None
 
 
 def test_strip_notices_keeps_every_other_line():

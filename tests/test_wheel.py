@@ -47,7 +47,8 @@ def installed(tmp_path_factory):
 
 
 def _run(venv: Path, work: Path, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "PCENV_QUIET")}
+    env["PCENV_CACHE_DIR"] = str(work / "cache")  # a cold modal cache, and the user's left alone
     return subprocess.run([str(venv / "bin" / args[0]), *args[1:]], cwd=work, env=env, capture_output=True,
                           text=True, timeout=timeout)
 
@@ -77,6 +78,7 @@ def test_simulate_and_validate_run_from_the_installed_wheel(installed):
     r = _run(venv, work, "pcenv", "simulate", "en50318", "--quiet")
     assert r.returncode == 0, r.stderr[-2000:]
     assert (work / "runs" / "en50318" / "summary.json").is_file()
+    assert list((work / "cache" / "modal").glob("*.npz"))  # the basis was built and cached from the wheel
     r = _run(venv, work, "pcenv", "validate")
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert "std_N" in r.stdout

@@ -27,7 +27,7 @@ from pcenv.envs.presets import load_presets
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
 from pcenv.envs.reward import reward_weights as _reward_weights
 from pcenv.envs.sensing import Sensing
-from pcenv.envs.stepper import reference_stepper
+from pcenv.envs.stepper import modal_stepper, reference_stepper
 from pcenv.envs.surface import SEED_MAX, draw_surface, episode_profile, parse_surface
 from pcenv.envs.systems import build_env_system
 from pcenv.errors import SimulationError
@@ -223,7 +223,7 @@ class PantographEnv(gym.Env):
                                           0.0, strict=False)
         self.max_cached_systems = _integer("max_cached_systems", max_cached_systems, 1)
         if stepper_factory is not None and not callable(stepper_factory):
-            raise _bad("stepper_factory", stepper_factory, "must be None (the modal solver) or a callable")
+            raise _bad("stepper_factory", stepper_factory, "must be None (the solver of solver.kind) or a callable")
         self.stepper_factory = stepper_factory  # None: the solver the scenario names (solver.kind), its settings
         if overrides is None:
             overrides = ()
@@ -271,6 +271,15 @@ class PantographEnv(gym.Env):
             data["end_m"] = cat.length_m  # the loader reports the bad section_m
         self.scenario: ScenarioParams = from_dict(ScenarioParams, data)
         s = self.scenario
+        # the two built-in factories name a solver: they go through make_stepper like None does, so
+        # solver.* overrides apply to them too; one that contradicts solver.kind is refused
+        for factory, kind in ((reference_stepper, "reference"), (modal_stepper, "modal")):
+            if stepper_factory is factory:
+                if s.solver.kind != kind:
+                    raise _bad("stepper_factory", factory.__name__,
+                               f"selects the {kind} solver but solver.kind is {s.solver.kind!r} (from overrides); "
+                               "give one of them")
+                self.stepper_factory = None
         self.n_spans = s.catenary.n_spans
         self.dt_s = s.solver.dt_s
         self.hht_alpha = s.solver.hht_alpha
@@ -337,7 +346,7 @@ class PantographEnv(gym.Env):
         """The :class:`~pcenv.config.schema.IrregularityParams` of the current (or just finished)
         episode: the scenario's, plus what ``surface_irregularity`` drew for it.
         ``dataclasses.replace(env.scenario, irregularity=env.episode_irregularity)`` is the
-        scenario ``pcenv.simulation`` runs the same episode of (with action 0)."""
+        scenario :func:`pcenv.simulate` runs the same episode of (with action 0)."""
         self._resume()
         ep = self._ep
         if ep is None or isinstance(ep, _Finished):

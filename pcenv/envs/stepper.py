@@ -54,7 +54,8 @@ def reference_stepper(system: CoupledSystem, dt_s: float, hht_alpha: float) -> R
 
 
 def modal_stepper(system: CoupledSystem, dt_s: float, hht_alpha: float) -> ModalStepper:
-    """The modal (fast) solver with its default settings (modes to 250 Hz, residual flexibility);
-    the environments' default. Modal models are cached on disk, so only the first system of a
+    """The modal (fast) solver with its default settings (modes to 250 Hz, residual flexibility),
+    what the environments use by default (through :func:`pcenv.solver.build.make_stepper`, which also
+    applies ``solver.*`` overrides). Modal models are cached on disk, so only the first system of a
     catenary (per tension level) pays for the modes."""
     return ModalStepper(system, dt_s, hht_alpha)

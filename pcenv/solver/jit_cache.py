@@ -1,8 +1,8 @@
 """Keeping numba's disk cache of the compiled kernel honest.
 
 numba keys a cached function on the source file that defines it (its time stamp and size) and
-not on the files of the functions it compiles in. The modal step (``modal_kernel.run_steps``)
-compiles in the passes of ``modal_ops`` and the geometry of ``modal_contact``; after an edit to one
+not on the files of the functions it compiles in. The modal step (``pcenv.solver.modal.kernel.run_steps``)
+compiles in the passes of ``modal.ops`` and the geometry of ``modal.contact``; after an edit to one
 of those alone, a cached kernel would go on running the old machine code. ``flush_if_changed``
 empties the caches of the given functions whenever a hash of the given files differs from the one
 stamped beside the cache at the last flush.

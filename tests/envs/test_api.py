@@ -248,6 +248,17 @@ def test_solver_overrides_choose_and_set_the_stepper():
     env.reset(seed=0)
     assert isinstance(env.unwrapped._ep.entry.stepper, ReferenceStepper)
     assert env.unwrapped.scenario.solver.kind == "reference"
+    # the built-in factories take the same path (their solver's overrides apply) and must agree with solver.kind
+    from pcenv.envs.stepper import reference_stepper
+
+    env = PantographLiteEnv(stepper_factory=reference_stepper, overrides=["solver.max_active_set_iterations=9"],
+                            **{**QUICK["pcenv/PantographLite-v0"], "dt_s": 0.0005})
+    env.reset(seed=0)
+    assert isinstance(env.unwrapped._ep.entry.stepper, ReferenceStepper) and env.unwrapped._ep.entry.stepper.max_iter == 9
+    with pytest.raises(ValueError, match="stepper_factory=.reference_stepper.: selects the reference solver but "
+                                         "solver.kind is 'modal'"):
+        PantographLiteEnv(stepper_factory=reference_stepper, overrides=["solver.kind=modal"],
+                          **QUICK["pcenv/PantographLite-v0"])
 
 
 def test_a_stepper_that_changes_step_keeps_every_step():

@@ -26,10 +26,13 @@ def _surface_key(pg, j: int) -> str | None:
     params = getattr(pg, "params", None)
     if params is None:
         return None
+    import pcenv.config.strip as strip_params
+    import pcenv.numerics.beam as beam
     import pcenv.pantograph as pkg
 
     h = hashlib.sha256(f"{type(pg).__name__}|{params!r}|{j}|{SURFACE_STEP_M!r}".encode())
-    for mod in sorted(Path(pkg.__file__).parent.glob("*.py")):
+    # the pantograph models, the strip's shape (its parameters' y_top, horns) and the beam sections
+    for mod in [*sorted(Path(pkg.__file__).parent.glob("*.py")), Path(strip_params.__file__), Path(beam.__file__)]:
         h.update(mod.read_bytes())
     h.update(inspect.getsource(_surface_table_build).encode())
     return h.hexdigest()[:32]
