@@ -1,4 +1,4 @@
-"""The shipped Pantograph-v0 policies beat passive on held-out episodes (the protocol's test seeds)."""
+"""The shipped policies beat passive on held-out episodes (the protocol's test seeds)."""
 
 from pathlib import Path
 
@@ -11,6 +11,7 @@ from pcenv.evaluation import evaluate  # noqa: E402
 POLICIES = Path(__file__).resolve().parents[2] / "agents" / "policies"
 SHIPPED = POLICIES / "pantograph-v0-head-residual-sac" / "seed0" / "final_model.zip"
 PLAIN_SAC = POLICIES / "pantograph-v0-head-sac-seed0" / "final_model.zip"
+DOUBLE = POLICIES / "doublepantograph-v0-head-residual-sac" / "seed0" / "final_model.zip"
 
 
 def _rows(res, name):
@@ -35,3 +36,14 @@ def test_plain_sac_policy_cuts_the_std_by_a_fifth_at_350_kmh():
     row, passive = _rows(res, str(PLAIN_SAC)), _rows(res, "passive")
     assert row["std_reduction_pct"] >= 20.0, row
     assert row["loss_pct"] <= passive["loss_pct"]
+
+
+def test_shipped_double_pantograph_policy_cuts_both_pantographs_std_by_a_fifth_at_350_kmh():
+    res = evaluate(None, [str(DOUBLE)], speeds_kmh=(350.0,), episodes=1, progress=False)
+    assert res["env"] == "pcenv/DoublePantograph-v0" and res["env_kwargs"]["actuator"]["location"] == "head"
+    for p in (0, 1):
+        row = next(r for r in res["results"] if r["controller"] == str(DOUBLE) and r["pantograph"] == p)
+        passive = next(r for r in res["results"] if r["controller"] == "passive" and r["pantograph"] == p)
+        assert row["std_reduction_pct"] >= 20.0, row
+        assert row["loss_pct"] <= passive["loss_pct"]
+        assert abs(row["mean_N"] / passive["mean_N"] - 1.0) <= 0.05, (row["mean_N"], passive["mean_N"])
