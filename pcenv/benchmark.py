@@ -65,8 +65,8 @@ def _run_one(name: str, scenario: str, overrides: list[str], solver: str, refere
         t0 = time.perf_counter()
         system = build_system(s)
         st = make_stepper(system, s.solver)
+        out["setup_s"] = time.perf_counter() - t0
         if solver == "modal":
-            out["setup_s"] = time.perf_counter() - t0
             out["modes"] = st.model.n_modes
             out["modal_cache_hit"] = st.cache_hit
             if st.cache_hit:
@@ -77,7 +77,6 @@ def _run_one(name: str, scenario: str, overrides: list[str], solver: str, refere
             out["repeats"] = MODAL_REPEATS
             out["missed_slack"] = st.missed_slack
         else:
-            out["setup_s"] = time.perf_counter() - t0
             for _ in range(20):
                 st.step()
             n = int(round(min(s.duration_s, reference_sim_s) / s.solver.dt_s))

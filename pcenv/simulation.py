@@ -9,13 +9,6 @@ import numpy as np
 from pcenv.config.schema import ScenarioParams
 from pcenv.solver.build import build_system, make_stepper, modal_options  # noqa: F401 (part of this module's API)
 from pcenv.solver.result import SimulationResult
-from pcenv.solver.system import CoupledSystem, check_time_step
-
-
-def _stepper(system: CoupledSystem, s: ScenarioParams):
-    """The scenario's solver for a built system (the time step checked first)."""
-    check_time_step(system, s.solver.dt_s)  # before the modal basis is built
-    return make_stepper(system, s.solver)
 
 
 def simulate(s: ScenarioParams, progress: bool = False) -> SimulationResult:
@@ -23,7 +16,7 @@ def simulate(s: ScenarioParams, progress: bool = False) -> SimulationResult:
     which reports a first-time modal basis build or kernel compilation itself: pcenv/notice.py)."""
     t0 = time.perf_counter()
     system = build_system(s)
-    stepper = _stepper(system, s)
+    stepper = make_stepper(system, s.solver)  # (it checks the time step before building any modes)
     n_steps = int(round(s.duration_s / s.solver.dt_s))
     bar = None
     if progress:

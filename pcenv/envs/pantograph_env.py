@@ -588,7 +588,7 @@ class PantographEnv(gym.Env):
         fc = true["contact_N"].reshape(n_p, nc)
         return {
             "t_s": float(t),
-            "position_m": np.array([self.start_m - off + ep.entry.system.speed_m_s * t for off in self.offsets_m]),
+            "position_m": np.array(ep.positions_m(t, self.start_m, self.offsets_m)),
             "contact_force_N": fc.copy(),
             "pantograph_force_N": fc.sum(axis=1),
             "actuator_force_N": true["actuator_N"].copy(),
@@ -689,7 +689,7 @@ class PantographEnv(gym.Env):
             self._view.system = ep.entry.system
         n = ep.n_rec
         t = ep.rec_t[:n]
-        xs = [self.start_m - off + ep.entry.system.speed_m_s * t for off in self.offsets_m]
+        xs = ep.positions_m(t, self.start_m, self.offsets_m)
         pos = [x[-1] for x in xs]
         return self._view.draw(ep.entry.stepper.u, pos, float(t[-1]), xs, [ep.rec_F[:n, p] for p in
                                range(self.n_pantographs)], ep.target_N,
