@@ -4,21 +4,53 @@ Every field is checked against its type hint and the bounds in its metadata
 (``gt``, ``ge``, ``lt``, ``le``, ``choices``); unknown and missing keys are errors.
 Cross-field rules live in each class's ``check(path)`` method. Every error is a
 :class:`~pcenv.errors.ConfigError` naming the dotted key path.
+
+Parameter objects of Python arguments (the environments' :class:`~pcenv.envs.params.EnvParams`)
+use a few more field metadata keys: ``lenient`` (numbers and sequences as Python code gives
+them: anything ``float()`` reads, numpy integers, numpy arrays for tuples), ``parse`` (the
+argument's own reader, applied to the value first; its errors stand as they are), ``ordered``
+(a tuple's items must not decrease), ``allowed`` (the field's own description of what is
+allowed: any error inside the field names the field and the value as given, or the item of it
+that is wrong) and ``error`` (the :class:`ConfigError` subclass to raise, e.g.
+:class:`ArgumentError`). Fields without them read exactly as before.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import re
 import types
 import typing
+from collections.abc import Mapping
 from typing import Any, Literal, Union, get_args, get_origin, get_type_hints
+
+import numpy as np
 
 from pcenv.errors import ConfigError
 
 _HINTS: dict[type, dict[str, Any]] = {}
 _YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
+
+
+class ArgumentError(ConfigError):
+    """A :class:`ConfigError` of a Python argument, worded as keyword arguments are:
+    ``name=value: allowed`` (or ``message`` where the value is not the point, e.g. an unknown key)."""
+
+    def __init__(self, path: str, value: object, allowed: str, message: str | None = None):
+        super().__init__(path, value, allowed)
+        self.message = message
+        self.args = (f"{path}={value!r}: {allowed}" if message is None else message,)
+
+    def __reduce__(self):  # the arguments, not the message (the default would call __init__(message))
+        return type(self), (self.path, self.value, self.allowed, self.message)
+
+
+def did_you_mean(key: object, allowed) -> str:
+    """``"; did you mean 'x'?"`` for the allowed name closest to a mistyped ``key``, else ``""``."""
+    close = difflib.get_close_matches(str(key), [str(a) for a in allowed], n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 def _hints(cls: type) -> dict[str, Any]:
@@ -47,7 +79,7 @@ def _type_name(tp: Any) -> str:
     return str(tp)
 
 
-def _convert(tp: Any, value: Any, path: str) -> Any:
+def _convert(tp: Any, value: Any, path: str, lenient: bool = False) -> Any:
     origin = get_origin(tp)
     if origin in (Union, types.UnionType):
         options = get_args(tp)
@@ -63,11 +95,11 @@ def _convert(tp: Any, value: Any, path: str) -> Any:
                 raise ConfigError(_join(path, "kind"), kind, f"must be one of {sorted(tagged)}")
             return _convert(tagged[kind], value, path)
         if len(non_null) == 1:
-            return _convert(non_null[0], value, path)
+            return _convert(non_null[0], value, path, lenient)
         errors = []
         for option in non_null:
             try:
-                return _convert(option, value, path)
+                return _convert(option, value, path, lenient)
             except ConfigError as exc:
                 if exc.path != path:
                     raise  # the value had the right shape; a nested field is wrong
@@ -80,13 +112,19 @@ def _convert(tp: Any, value: Any, path: str) -> Any:
         return value
     if origin is tuple:
         args = get_args(tp)
-        if not isinstance(value, (list, tuple)):
+        if not isinstance(value, (list, tuple, np.ndarray) if lenient else (list, tuple)):
             raise ConfigError(path, value, "must be a list")
         if len(args) == 2 and args[1] is Ellipsis:
-            return tuple(_convert(args[0], v, _join(path, i)) for i, v in enumerate(value))
+            return tuple(_convert(args[0], v, _join(path, i), lenient) for i, v in enumerate(value))
         if len(value) != len(args):
             raise ConfigError(path, value, f"must be a list of exactly {len(args)} items")
-        return tuple(_convert(a, v, _join(path, i)) for i, (a, v) in enumerate(zip(args, value)))
+        return tuple(_convert(a, v, _join(path, i), lenient) for i, (a, v) in enumerate(zip(args, value)))
+    if origin in (dict, Mapping):
+        key_tp, value_tp = get_args(tp) or (Any, Any)
+        if not isinstance(value, dict):
+            raise ConfigError(path, value, "must be a mapping")
+        return {_convert(key_tp, k, path, lenient): _convert(value_tp, v, _join(path, str(k)), lenient)
+                for k, v in value.items()}
     if dataclasses.is_dataclass(tp):
         return from_dict(tp, value, path)
     if tp is Any:
@@ -96,9 +134,17 @@ def _convert(tp: Any, value: Any, path: str) -> Any:
             raise ConfigError(path, value, "must be true or false")
         return value
     if tp is int:
-        if isinstance(value, bool) or not isinstance(value, int):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer) if lenient else int):
             raise ConfigError(path, value, "must be an integer")
-        return value
+        return int(value) if lenient else value
+    if tp is float and lenient:  # what Python's float() reads: numpy scalars, numeric strings...
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise ConfigError(path, value, "must be a number") from None
+        if isinstance(value, bool) or not math.isfinite(number):
+            raise ConfigError(path, value, "must be a finite number")
+        return number
     if tp is float:
         if isinstance(value, str) and _YAML12_FLOAT.fullmatch(value.strip()):
             value = float(value)  # PyYAML (YAML 1.1) reads 1e5 and 1.8e7 as strings
@@ -133,24 +179,48 @@ def convert(tp: Any, value: Any, path: str = "") -> Any:
     return _convert(tp, value, path)
 
 
-def _check_bounds(meta: typing.Mapping[str, Any], value: Any, path: str) -> None:
+def _check_bounds(meta: typing.Mapping[str, Any], value: Any, path: str, given: Any = None) -> None:
     if value is None:
         return
     values = value if isinstance(value, tuple) else (value,)
-    for v in values:
+    for i, v in enumerate(values):
         if not isinstance(v, (int, float)) or isinstance(v, bool):
             continue
         unit = f" {meta['unit']}" if "unit" in meta else ""
+        # (a lenient field's error names the item as given, as one of its items' conversion does)
+        at, shown = path, value
+        if meta.get("lenient") and isinstance(value, tuple):
+            at, shown = _join(path, i), v if given is None else given[i]
         if "gt" in meta and not v > meta["gt"]:
-            raise ConfigError(path, value, f"must be greater than {meta['gt']}{unit}")
+            raise ConfigError(at, shown, f"must be greater than {meta['gt']}{unit}")
         if "ge" in meta and not v >= meta["ge"]:
-            raise ConfigError(path, value, f"must be at least {meta['ge']}{unit}")
+            raise ConfigError(at, shown, f"must be at least {meta['ge']}{unit}")
         if "lt" in meta and not v < meta["lt"]:
-            raise ConfigError(path, value, f"must be less than {meta['lt']}{unit}")
+            raise ConfigError(at, shown, f"must be less than {meta['lt']}{unit}")
         if "le" in meta and not v <= meta["le"]:
-            raise ConfigError(path, value, f"must be at most {meta['le']}{unit}")
+            raise ConfigError(at, shown, f"must be at most {meta['le']}{unit}")
     if "min_len" in meta and isinstance(value, tuple) and len(value) < meta["min_len"]:
         raise ConfigError(path, value, f"must hold at least {meta['min_len']} items")
+    if meta.get("ordered") and isinstance(value, tuple) and any(a > b for a, b in zip(value, value[1:])):
+        raise ConfigError(path, value, "must be in increasing order")
+
+
+def _field(tp: Any, meta: typing.Mapping[str, Any], raw: Any, path: str) -> Any:
+    """One given field: read by its own ``parse`` where it has one, converted by its type hint and
+    checked against its bounds; errors as its metadata words them (``allowed``, ``error``). With
+    ``allowed`` the error names the field and its value as given, or the item of it that is wrong."""
+    given = meta["parse"](raw) if "parse" in meta else raw
+    try:
+        value = _convert(tp, given, path, meta.get("lenient", False))
+        _check_bounds(meta, value, path, given)
+    except ConfigError as exc:
+        error = meta.get("error", ConfigError)
+        if "allowed" in meta:
+            raise error(path, exc.value if exc.path != path else raw, meta["allowed"]) from None
+        if error is ConfigError:
+            raise
+        raise error(exc.path, exc.value, exc.allowed) from None
+    return value
 
 
 def from_dict(cls: type, data: Any, path: str = "") -> Any:
@@ -171,8 +241,9 @@ def from_dict(cls: type, data: Any, path: str = "") -> Any:
     for name, f in fields.items():
         sub = _join(path, name)
         if name in data:
-            value = _convert(hints[name], data[name], sub)
-        elif f.default is not dataclasses.MISSING:
+            kwargs[name] = _field(hints[name], f.metadata, data[name], sub)
+            continue
+        if f.default is not dataclasses.MISSING:
             value = f.default
         elif f.default_factory is not dataclasses.MISSING:
             value = f.default_factory()
@@ -188,9 +259,12 @@ def from_dict(cls: type, data: Any, path: str = "") -> Any:
 
 
 def to_dict(obj: Any) -> Any:
-    """Plain-data form of a parameter object (tuples become lists), for YAML and JSON."""
+    """Plain-data form of a parameter object (tuples become lists, mappings are copied), for YAML
+    and JSON."""
     if dataclasses.is_dataclass(obj):
         return {f.name: to_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, dict):
+        return {k: to_dict(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [to_dict(v) for v in obj]
     return obj

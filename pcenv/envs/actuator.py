@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pcenv.config.loader import ArgumentError
+
 ACTUATOR_LOCATIONS = ("frame", "head")
 
 
@@ -25,9 +27,9 @@ def _finite(name: str, value, allowed: str, low: float | None = None, strict: bo
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r}: must be a number; {allowed}") from None
+        raise ArgumentError(name, value, f"must be a number; {allowed}") from None
     if isinstance(value, bool) or not math.isfinite(v) or (low is not None and (v <= low if strict else v < low)):
-        raise ValueError(f"{name}={value!r}: {allowed}")
+        raise ArgumentError(name, value, allowed)
     return v
 
 
@@ -49,7 +51,7 @@ class ActuatorParams:
             _finite("actuator.rate_limit_N_s", self.rate_limit_N_s, "must be None (no limit) or a rate > 0 N/s",
                     0.0, strict=True)
         if self.location not in ACTUATOR_LOCATIONS:
-            raise ValueError(f"actuator.location={self.location!r}: must be one of {list(ACTUATOR_LOCATIONS)}")
+            raise ArgumentError("actuator.location", self.location, f"must be one of {list(ACTUATOR_LOCATIONS)}")
 
     @classmethod
     def from_any(cls, value) -> "ActuatorParams":
@@ -62,9 +64,10 @@ class ActuatorParams:
             allowed = {"max_force_N", "lag_s", "delay_s", "rate_limit_N_s", "location"}
             bad = sorted(set(value) - allowed)
             if bad:
-                raise ValueError(f"actuator[{bad[0]!r}]: unknown key; allowed keys are {sorted(allowed)}")
+                raise ArgumentError(f"actuator[{bad[0]!r}]", value[bad[0]], "unknown key",
+                                    f"actuator[{bad[0]!r}]: unknown key; allowed keys are {sorted(allowed)}")
             return cls(**value)
-        raise ValueError(f"actuator={value!r}: must be None, an ActuatorParams or a dict of its fields")
+        raise ArgumentError("actuator", value, "must be None, an ActuatorParams or a dict of its fields")
 
 
 class Actuator:
@@ -76,9 +79,8 @@ class Actuator:
         steps = p.delay_s / self.dt_s
         self.delay_steps = int(round(steps))
         if abs(steps - self.delay_steps) > 1e-6:
-            raise ValueError(
-                f"actuator.delay_s={p.delay_s!r}: must be a whole number of solver steps "
-                f"(dt_s={self.dt_s:g} s), e.g. {self.delay_steps * self.dt_s:g} s")
+            raise ArgumentError("actuator.delay_s", p.delay_s, "must be a whole number of solver steps "
+                                f"(dt_s={self.dt_s:g} s), e.g. {self.delay_steps * self.dt_s:g} s")
         self.n = int(n)
         self._k = 1.0 - math.exp(-self.dt_s / p.lag_s) if p.lag_s > 0 else 1.0
         self._max_step = p.rate_limit_N_s * self.dt_s if p.rate_limit_N_s is not None else math.inf

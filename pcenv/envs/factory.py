@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib
 import inspect
 
+from pcenv.config.loader import did_you_mean
 from pcenv.envs.registration import ENV_IDS, register_envs
 
 
@@ -48,7 +49,8 @@ def make_env(env_id: str, kwargs: dict | None = None):
     allowed = env_arguments(env_id)
     bad = sorted(set(kwargs) - set(allowed))
     if bad:
-        raise ValueError(f"{env_id} argument {bad[0]!r}: unknown; allowed are {sorted(allowed)}")
+        raise ValueError(f"{env_id} argument {bad[0]!r}: unknown; allowed are {sorted(allowed)}"
+                         f"{did_you_mean(bad[0], allowed)}")
     try:
         return gym.make(env_id, **kwargs)
     except gym.error.Error as exc:

@@ -17,15 +17,14 @@ from gymnasium import spaces
 
 from pcenv.catenary.geometry import build_geometry
 from pcenv.config.bundled import available, load_raw, resolve_scenario_dict
-from pcenv.config.loader import from_dict, parse_override, to_dict
+from pcenv.config.loader import ArgumentError, from_dict, to_dict
 from pcenv.config.schema import CatenaryParams, ScenarioParams
 from pcenv.envs import _docs
-from pcenv.envs.actuator import Actuator, ActuatorParams, action_to_command_N
+from pcenv.envs.actuator import Actuator, action_to_command_N
 from pcenv.envs.episode import Episode
-from pcenv.envs.observation import OBSERVATION_MODES, sensor_settings
+from pcenv.envs.params import EnvParams
 from pcenv.envs.presets import load_presets
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
-from pcenv.envs.reward import reward_weights as _reward_weights
 from pcenv.envs.sensing import Sensing
 from pcenv.envs.stepper import modal_stepper, reference_stepper
 from pcenv.envs.surface import SEED_MAX, draw_surface, episode_profile, parse_surface
@@ -34,10 +33,7 @@ from pcenv.errors import SimulationError
 from pcenv.pantograph import Pantograph, build_pantograph
 from pcenv.solver.build import make_stepper
 
-PANTOGRAPH_MODELS = ("lumped", "rigid", "hybrid")
 RESET_OPTIONS = ("speed_kmh", "uplift_scale", "tension_scale", "irregularity_seed")
-# Overrides the environment sets itself (they have their own arguments).
-_OWN_KEYS = {"speed_kmh": "speed_kmh", "end_m": "section_m", "pantograph_offsets_m": "n_pantographs and spacing_m"}
 # Start and section of the bundled scenarios and studies:
 # (name, n_spans, span_m, pantograph offsets) -> (start_m, section_m).
 _LAYOUTS = {
@@ -55,47 +51,27 @@ def _short(value, limit: int = 80) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
-def _bad(name: str, value, allowed: str) -> ValueError:
-    return ValueError(f"{name}={value!r}: {allowed}")
+def _bad(name: str, value, allowed: str) -> ArgumentError:
+    return ArgumentError(name, value, allowed)
 
 
-def _number(name: str, value, allowed: str, low: float | None = None, strict: bool = True) -> float:
+def _number(name: str, value, allowed: str) -> float:
+    """A finite number > 0 (a reset option)."""
     try:
         v = float(value)
     except (TypeError, ValueError):
         raise _bad(name, value, allowed) from None
-    if isinstance(value, bool) or not math.isfinite(v) or (low is not None and (v <= low if strict else v < low)):
+    if isinstance(value, bool) or not math.isfinite(v) or v <= 0.0:
         raise _bad(name, value, allowed)
     return v
 
 
-def _integer(name: str, value, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-        raise _bad(name, value, f"must be an integer >= {low}")
-    return int(value)
-
-
-def _range(name: str, value, unit: str) -> tuple[float, float]:
-    """A positive value or a (lo, hi) pair with 0 < lo <= hi."""
-    allowed = f"must be a number > 0 {unit} or a pair (lo, hi) with 0 < lo <= hi, sampled per episode"
-    if isinstance(value, (tuple, list, np.ndarray)):
-        if len(value) != 2:
-            raise _bad(name, value, allowed)
-        lo, hi = (_number(name, v, allowed, 0.0) for v in value)
-        if lo > hi:
-            raise _bad(name, value, allowed)
-        return lo, hi
-    v = _number(name, value, allowed, 0.0)
-    return v, v
-
-
 def _pantograph_config(model: str, catenary) -> str:
-    if model not in PANTOGRAPH_MODELS:
-        raise _bad("pantograph_model", model, f"must be one of {list(PANTOGRAPH_MODELS)}")
+    """The bundled pantograph of a (checked) ``pantograph_model``; "hybrid" only where it is available."""
     if model == "hybrid":
         if "hybrid" not in available("pantograph"):
-            raise ValueError("pantograph_model='hybrid': the flexible (hybrid) pantograph is not available yet; "
-                             "use 'rigid' or 'lumped'")
+            raise _bad("pantograph_model", "hybrid", "the flexible (hybrid) pantograph is not available yet; "
+                                                     "use 'rigid' or 'lumped'")
         return "hybrid"
     if model == "rigid":
         return "rigid"
@@ -116,8 +92,8 @@ def _default_layout(name, cat: CatenaryParams, offsets: tuple[float, ...]) -> tu
     x0, x1 = start + 0.5 * span, length - last - 0.1 * span
     if x1 - x0 >= 0.5 * span:
         return start, (x0, x1)
-    raise ValueError(f"section_m=None: the {length:g} m line is too short for pantographs {last:g} m apart; "
-                     "give start_m and section_m, or a longer line (overrides=['catenary.n_spans=...'])")
+    raise _bad("section_m", None, f"the {length:g} m line is too short for pantographs {last:g} m apart; "
+                                  "give start_m and section_m, or a longer line (overrides=['catenary.n_spans=...'])")
 
 
 @dataclass
@@ -178,86 +154,59 @@ class PantographEnv(gym.Env):
                  sensor_cutoff_hz=None, history_len=5, action_history_len=3, actuator=None,
                  reward_weights=None, target_force_N=None, reward_cutoff_hz=None, observation="measured",
                  overrides=(), max_cached_systems=4, stepper_factory=None, render_mode=None):
+        arguments = locals()  # (first: the arguments as given)
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise _bad("render_mode", render_mode, f"must be None or one of {self.metadata['render_modes']}")
         self.render_mode = render_mode
-        if not isinstance(catenary, (str, dict)):
-            raise _bad("catenary", catenary, "must be a bundled catenary name, a .yaml path or a dict")
-        self.pantograph_model = pantograph_model
-        pan_cfg = _pantograph_config(pantograph_model, catenary)
-        self.n_pantographs = _integer("n_pantographs", n_pantographs, 1)
-        self.spacing_m = _number("spacing_m", spacing_m, "must be a distance > 0 m", 0.0)
+        # ---- the configuration, checked by the config loader (pcenv.envs.params)
+        self.params = p = EnvParams.from_mapping({k: arguments[k] for k in EnvParams.names()})
+        self.pantograph_model = p.pantograph_model
+        pan_cfg = _pantograph_config(p.pantograph_model, p.catenary)
+        self.n_pantographs = p.n_pantographs
+        self.spacing_m = p.spacing_m
         offsets = tuple(i * self.spacing_m for i in range(self.n_pantographs))
-        if n_spans is not None:
-            n_spans = _integer("n_spans", n_spans, 1)
-        self.speed_range_kmh = _range("speed_kmh", speed_kmh, "km/h")
-        self.uplift_scale_range = _range("uplift_scale", uplift_scale, "")
-        self.tension_scale_range = _range("tension_scale", tension_scale, "")
-        if tension_scale_levels is not None:
-            tension_scale_levels = _integer("tension_scale_levels", tension_scale_levels, 2)
-        self.tension_scale_levels = tension_scale_levels
-        self.control_dt_s = _number("control_dt_s", control_dt_s, "must be a time step > 0 s", 0.0)
-        dt_s = _number("dt_s", dt_s, "must be a time step > 0 s", 0.0)
-        element_length_m = _number("element_length_m", element_length_m, "must be a length > 0 m", 0.0)
-        self.history_len = _integer("history_len", history_len, 0)
-        self.action_history_len = _integer("action_history_len", action_history_len, 0)
-        if observation not in OBSERVATION_MODES:
-            raise _bad("observation", observation, f"must be one of {list(OBSERVATION_MODES)}")
-        self.observation_mode = observation
-        self.actuator_params = ActuatorParams.from_any(actuator)
-        self.reward_weights = _reward_weights(reward_weights)
-        if target_force_N is not None:
-            target_force_N = _number("target_force_N", target_force_N, "must be None (EN 50367) or a force > 0 N", 0.0)
-        self.target_force_N = target_force_N
-        if reward_cutoff_hz is not None:
-            reward_cutoff_hz = _number("reward_cutoff_hz", reward_cutoff_hz,
-                                       "must be None (raw force) or a cutoff > 0 Hz below the solver's Nyquist "
-                                       "frequency", 0.0)
-            if reward_cutoff_hz >= 0.5 / dt_s:
-                raise _bad("reward_cutoff_hz", reward_cutoff_hz,
-                           f"must be below the solver's Nyquist frequency {0.5 / dt_s:g} Hz")
-        self.reward_cutoff_hz = reward_cutoff_hz
-        self.sensor_noise_std, self.sensor_cutoff_hz = sensor_settings(sensor_noise_std, sensor_cutoff_hz)
-        self.sensor_noise_scale = _number("sensor_noise_scale", sensor_noise_scale, "must be a factor >= 0",
-                                          0.0, strict=False)
-        self.max_cached_systems = _integer("max_cached_systems", max_cached_systems, 1)
+        self.speed_range_kmh = p.speed_kmh
+        self.uplift_scale_range = p.uplift_scale
+        self.tension_scale_range = p.tension_scale
+        self.tension_scale_levels = p.tension_scale_levels
+        self.control_dt_s = p.control_dt_s
+        self.history_len = p.history_len
+        self.action_history_len = p.action_history_len
+        self.observation_mode = p.observation
+        self.actuator_params = p.actuator
+        self.reward_weights = dict(p.reward_weights)
+        self.target_force_N = p.target_force_N
+        self.reward_cutoff_hz = p.reward_cutoff_hz
+        self.sensor_noise_std, self.sensor_cutoff_hz = dict(p.sensor_noise_std), dict(p.sensor_cutoff_hz)
+        self.sensor_noise_scale = p.sensor_noise_scale
+        self.max_cached_systems = p.max_cached_systems
         if stepper_factory is not None and not callable(stepper_factory):
             raise _bad("stepper_factory", stepper_factory, "must be None (the solver of solver.kind) or a callable")
         self.stepper_factory = stepper_factory  # None: the solver the scenario names (solver.kind), its settings
-        if overrides is None:
-            overrides = ()
-        if not isinstance(overrides, (list, tuple)) or not all(isinstance(o, str) for o in overrides):
-            raise _bad("overrides", overrides, 'must be a list of "dotted.key=value" strings')
-        self.overrides = tuple(overrides)
-        for text in self.overrides:
-            key = parse_override(text)[0]
-            if key in _OWN_KEYS:
-                raise _bad("overrides", text, f"{key} is set by the environment; use the argument {_OWN_KEYS[key]}")
-        if isinstance(defects, dict) or not isinstance(defects, (list, tuple)):
-            raise _bad("defects", defects, "must be a list of dicts of LocalDefect fields "
-                                           "(height_error_m with span and dropper, or position_m)")
+        self.overrides = p.overrides
 
         # ---- the scenario at the highest speed (validated by the loader), then our own checks
+        catenary = p.catenary
         cat_ref = load_raw("catenary", catenary, "catenary") if isinstance(catenary, str) else copy.deepcopy(catenary)
         if not isinstance(cat_ref.get("mesh", {}), dict):
             raise _bad("catenary.mesh", cat_ref["mesh"], "must be a mapping of MeshParams fields")
-        cat_ref.setdefault("mesh", {})["element_length_m"] = element_length_m
-        if n_spans is not None:
-            cat_ref["n_spans"] = n_spans  # before the overrides: "catenary.n_spans=..." there wins
+        cat_ref.setdefault("mesh", {})["element_length_m"] = p.element_length_m
+        if p.n_spans is not None:
+            cat_ref["n_spans"] = p.n_spans  # before the overrides: "catenary.n_spans=..." there wins
         data = {
-            "name": f"env-{catenary if isinstance(catenary, str) else 'custom'}-{pantograph_model}",
+            "name": f"env-{catenary if isinstance(catenary, str) else 'custom'}-{p.pantograph_model}",
             "catenary": cat_ref, "pantograph": pan_cfg, "speed_kmh": self.speed_range_kmh[1],
             "pantograph_offsets_m": list(offsets), "band_hz": [0.0, 20.0],
             # the scenario names the solver the environment steps with (simulate() then agrees)
             "solver": {"kind": "reference" if stepper_factory is reference_stepper else "modal",
-                       "dt_s": dt_s, "hht_alpha": hht_alpha},
-            "irregularity": {"defects": [dict(d) if isinstance(d, dict) else d for d in defects]},
+                       "dt_s": p.dt_s, "hht_alpha": p.hht_alpha},
+            "irregularity": {"defects": [dict(d) if isinstance(d, dict) else d for d in p.defects]},
         }
-        if start_m is not None:
-            data["start_m"] = start_m
-        if section_m is not None:
-            data["section_m"] = list(section_m) if isinstance(section_m, (list, tuple, np.ndarray)) else section_m
+        if p.start_m is not None:
+            data["start_m"] = p.start_m
+        if p.section_m is not None:
+            data["section_m"] = list(p.section_m) if isinstance(p.section_m, tuple) else p.section_m
         data = resolve_scenario_dict(data, self.overrides)
         cat = from_dict(CatenaryParams, data["catenary"], "catenary")
         if "start_m" not in data or "section_m" not in data:
@@ -303,12 +252,12 @@ class PantographEnv(gym.Env):
                 self._check_episode(v, self.uplift_scale_range[0], t, "speed_kmh")
         if self.tension_scale_range[0] != 1.0:
             self._scenario_at(self.tension_scale_range[0], "tension_scale")
-        self._surface = parse_surface(surface_irregularity, self.section_m, self._line_m)
+        self._surface = parse_surface(p.surface_irregularity, self.section_m, self._line_m)
         if self._surface is not None and self._surface.has_profile and s.irregularity.random_profile is not None:
-            raise _bad("surface_irregularity", surface_irregularity,
+            raise _bad("surface_irregularity", p.surface_irregularity,
                        "sets a random profile (profile_rms_m > 0) but the scenario has one already "
                        "(irregularity.random_profile, from overrides); give one of them")
-        self.surface_irregularity = copy.deepcopy(surface_irregularity)
+        self.surface_irregularity = copy.deepcopy(p.surface_irregularity)
 
         # ---- spaces
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_pantographs,), np.float32)
@@ -440,7 +389,7 @@ class PantographEnv(gym.Env):
                     raise _bad("options['irregularity_seed']", value, "must be an integer in [0, 2**63 - 1]")
                 out[key] = int(value)
                 continue
-            out[key] = _number(f"options[{key!r}]", value, "must be a finite number > 0", 0.0)
+            out[key] = _number(f"options[{key!r}]", value, "must be a finite number > 0")
         return out
 
     # ------------------------------------------------------------------ systems

@@ -8,13 +8,15 @@ import inspect
 import yaml
 
 from pcenv.config.bundled import CONFIG_DIR
+from pcenv.config.loader import did_you_mean
 
 PRESETS_FILE = CONFIG_DIR / "environments" / "presets.yaml"
 
 
 def load_presets(env_ids, init) -> dict[str, dict]:
     """{id: {argument: value}} for ``env_ids``, each argument checked against the signature of
-    ``init`` (PantographEnv.__init__): a typo names the id, the key and the allowed ones."""
+    ``init`` (PantographEnv.__init__): a typo names the id, the key, the allowed ones and the
+    closest of them (the values are checked where the environment is made, by its EnvParams)."""
     data = yaml.safe_load(PRESETS_FILE.read_text(encoding="utf-8")) or {}
     allowed = [k for k in inspect.signature(init).parameters if k != "self"]
     out = {}
@@ -24,7 +26,8 @@ def load_presets(env_ids, init) -> dict[str, dict]:
             raise ValueError(f"{PRESETS_FILE}: {env_id!r} must map arguments to values (got {entry!r})")
         bad = sorted(set(entry) - set(allowed))
         if bad:
-            raise ValueError(f"{PRESETS_FILE}: {env_id}.{bad[0]}: unknown argument; allowed are {allowed}")
+            raise ValueError(f"{PRESETS_FILE}: {env_id}.{bad[0]}: unknown argument; allowed are {allowed}"
+                             f"{did_you_mean(bad[0], allowed)}")
         out[env_id] = dict(entry)
     extra = sorted(set(data) - set(env_ids))
     if extra:

@@ -17,6 +17,8 @@ import math
 
 import numpy as np
 
+from pcenv.config.loader import ArgumentError
+
 REWARD_TERMS = ("force", "contact_loss", "effort", "rate", "failure")
 DEFAULT_REWARD_WEIGHTS = {"force": 1.0, "contact_loss": 10.0, "effort": 0.01, "rate": 0.05, "failure": 1.0}
 SIGMA_SHARE = 0.3  # EN 50367: sigma_max = 0.3 F_m
@@ -28,21 +30,23 @@ def target_mean_force_N(speed_kmh: float) -> float:
 
 
 def reward_weights(weights) -> dict[str, float]:
-    """Defaults updated with ``weights`` (a dict); unknown names or bad values raise ValueError."""
+    """Defaults updated with ``weights`` (a dict); unknown names or bad values raise an
+    :class:`~pcenv.config.loader.ArgumentError` (a ValueError)."""
     out = dict(DEFAULT_REWARD_WEIGHTS)
     if weights is None:
         return out
     if not isinstance(weights, dict):
-        raise ValueError(f"reward_weights={weights!r}: must be None or a dict with keys among {list(REWARD_TERMS)}")
+        raise ArgumentError("reward_weights", weights, f"must be None or a dict with keys among {list(REWARD_TERMS)}")
     for key, value in weights.items():
         if key not in REWARD_TERMS:
-            raise ValueError(f"reward_weights[{key!r}]: unknown term; allowed are {list(REWARD_TERMS)}")
+            raise ArgumentError(f"reward_weights[{key!r}]", value, "unknown term",
+                                f"reward_weights[{key!r}]: unknown term; allowed are {list(REWARD_TERMS)}")
         try:
             v = float(value)
         except (TypeError, ValueError):
             v = math.nan
         if isinstance(value, bool) or not math.isfinite(v) or v < 0:
-            raise ValueError(f"reward_weights[{key!r}]={value!r}: must be a finite weight >= 0")
+            raise ArgumentError(f"reward_weights[{key!r}]", value, "must be a finite weight >= 0")
         out[key] = v
     return out
 

@@ -5,8 +5,10 @@ Signals (per pantograph): the strip-to-frame force F_t = F_c - M_t a of each col
 collectors' vertical accelerations, the frame's displacement and velocity, the applied actuator
 force (the sensor groups of :data:`pcenv.envs.observation.SENSOR_GROUPS`); each group low-passed at
 its cutoff (at the solver rate) and noised with its std at every control step. The layout is
-:func:`pcenv.envs.observation.observation_entries`; the privileged mode adds the true contact force
-and the contact wire's uplift and velocity under each collector.
+:func:`pcenv.envs.observation.observation_entries` alone: each entry names the signal it reads and
+its index there, and the observation is gathered by that plan (so are the noise draws' slots); the
+privileged mode adds the true contact force and the contact wire's uplift and velocity under each
+collector.
 """
 
 from __future__ import annotations
@@ -15,7 +17,8 @@ import math
 
 import numpy as np
 
-from pcenv.envs.observation import SENSOR_GROUPS, lowpass_gain, observation_entries, scale_and_clip
+from pcenv.envs.observation import (SENSOR_GROUPS, gather_plan, lowpass_gain, observation_entries,
+                                   scale_and_clip)
 
 
 class Sensing:
@@ -33,17 +36,16 @@ class Sensing:
         self.scale = np.array([x.scale for x in e])
         self.low = np.array([x.low for x in e])
         self.high = np.array([x.high for x in e])
+        self.size = len(e)
         std = np.array([noise_std[x.group] if x.group else 0.0 for x in e])
         self.noisy = np.flatnonzero([x.group is not None for x in e])
         self.noise_std = std[self.noisy] * noise_scale
-        # where each noisy entry's draw goes: (group, index in the group's signal), read off the layout
-        # (within a group the entries run pantograph by pantograph, collector by collector)
-        count = {g: 0 for g in SENSOR_GROUPS}
-        self.noise_slots = []
-        for i in self.noisy:
-            g = e[i].group
-            self.noise_slots.append((g, count[g]))
-            count[g] += 1
+        # where each noisy entry's draw goes: (group, index in the group's signal), as the entry says
+        self.noise_slots = [(e[i].group, e[i].index) for i in self.noisy]
+        self.plan = gather_plan(e)
+        # (an index array takes the signal as an array: the span phases and the speed are sequences)
+        self._gather = [(source, dst, src, isinstance(src, np.ndarray)) for source, dst, src in self.plan]
+        self.wire = any(source in ("wire_uplift_m", "wire_vel_ms") for source, _, _ in self.plan)
         self.gains = {g: lowpass_gain(cutoff_hz[g], dt_s) for g in SENSOR_GROUPS}
         self.filtering = any(k < 1.0 for k in self.gains.values())
 
@@ -97,22 +99,30 @@ class Sensing:
         return meas
 
     # ---- the observation vector
-    def observation(self, ep, meas: dict, true: dict) -> np.ndarray:
-        entry, nc = ep.entry, self.n_collectors
-        sy, st = entry.system, entry.stepper
-        t = st.t_s
-        parts = []
-        for p in range(self.n_pantographs):
-            c = slice(p * nc, (p + 1) * nc)
-            x = self.start_m - self.offsets_m[p] + sy.speed_m_s * t
+    def signals(self, ep, meas: dict, true: dict) -> dict:
+        """Every signal the entries read (``ObsEntry.source``), each a flat array (or a sequence)."""
+        entry = ep.entry
+        t = entry.stepper.t_s
+        speed_m_s = entry.system.speed_m_s
+        sin, cos = [], []
+        for off in self.offsets_m:
+            x = self.start_m - off + speed_m_s * t
             ph = 2.0 * math.pi * (x % self.span_m) / self.span_m
-            parts += [meas["force_N"][c], meas["accel_ms2"][c],
-                      [meas["frame_disp_m"][p], meas["frame_vel_ms"][p], meas["actuator_N"][p],
-                       ep.speed_kmh, math.sin(ph), math.cos(ph)],
-                      ep.ft_hist[:, c].ravel(), ep.act_hist[:, p]]
-            if self.privileged:
-                parts += [true["contact_N"][c], *self.wire_state(entry, p, t)]
-        raw = np.concatenate([np.asarray(q, dtype=float).ravel() for q in parts])
+            sin.append(math.sin(ph))
+            cos.append(math.cos(ph))
+        out = {**meas, "speed_kmh": (ep.speed_kmh,), "span_sin": sin, "span_cos": cos,
+               "ft_hist": ep.ft_hist.reshape(-1), "act_hist": ep.act_hist.reshape(-1), "contact_N": true["contact_N"]}
+        if self.wire:
+            up, vel = zip(*(self.wire_state(entry, p, t) for p in range(self.n_pantographs)))
+            out["wire_uplift_m"], out["wire_vel_ms"] = np.concatenate(up), np.concatenate(vel)
+        return out
+
+    def observation(self, ep, meas: dict, true: dict) -> np.ndarray:
+        """The scaled, clipped observation: each entry's value gathered from its signal by the plan."""
+        sig = self.signals(ep, meas, true)
+        raw = np.empty(self.size)
+        for source, dst, src, fancy in self._gather:
+            raw[dst] = np.asarray(sig[source], dtype=float)[src] if fancy else sig[source][src]
         return scale_and_clip(raw, self.scale, self.low, self.high)
 
     @staticmethod

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pcenv.config.loader import from_dict
+from pcenv.config.loader import ArgumentError, from_dict
 from pcenv.config.schema import IrregularityParams, LocalDefect, RandomProfile
 from pcenv.errors import ConfigError
 from pcenv.irregularity import surface_profile
@@ -63,8 +63,8 @@ def _name(key: str) -> str:
     return f"surface_irregularity[{key!r}]"
 
 
-def _bad(key: str, value, allowed: str) -> ValueError:
-    return ValueError(f"{_name(key)}={value!r}: {allowed}")
+def _bad(key: str, value, allowed: str) -> ArgumentError:
+    return ArgumentError(_name(key), value, allowed)
 
 
 def _value(key: str, v, allowed: str, integer: bool) -> float:
@@ -113,15 +113,17 @@ def _band(value) -> tuple[float, float]:
 
 
 def parse_surface(value, section_m: tuple[float, float], line_length_m: float) -> SurfaceSpec | None:
-    """The checked argument (None stays None); ValueError naming the key for anything wrong."""
+    """The checked argument (None stays None); an ArgumentError (a ValueError) naming the key for
+    anything wrong."""
     if value is None:
         return None
     if not isinstance(value, dict):
-        raise ValueError(f"surface_irregularity={value!r}: must be None or a dict with keys among "
-                         f"{list(SURFACE_KEYS)}")
+        raise ArgumentError("surface_irregularity", value,
+                            f"must be None or a dict with keys among {list(SURFACE_KEYS)}")
     for key in value:
         if key not in SURFACE_KEYS:
-            raise ValueError(f"surface_irregularity: unknown key {key!r}; allowed keys are {list(SURFACE_KEYS)}")
+            raise ArgumentError(_name(key), value[key], "unknown key",
+                                f"surface_irregularity: unknown key {key!r}; allowed keys are {list(SURFACE_KEYS)}")
     rms = _interval("profile_rms_m", value.get("profile_rms_m", 0.0), 0.0, MAX_RMS_M, "m")
     if rms[1] == 0.0 and "profile_rms_m" not in value:
         for key in ("profile_wavelength_m", "profile_exponent"):
@@ -139,7 +141,8 @@ def parse_surface(value, section_m: tuple[float, float], line_length_m: float) -
         raise _bad("bump_sign", sign, f"must be one of {list(BUMP_SIGNS)} ('random': each bump up or down with "
                                       "equal probability, bump_height_m its size; 'given': bump_height_m as drawn)")
     if n_bumps[1] > 0 and "bump_height_m" not in value:
-        raise ValueError(f"{_name('bump_height_m')} is required when n_bumps > 0 (n_bumps={value['n_bumps']!r})")
+        raise ArgumentError(_name("bump_height_m"), None, "is required when n_bumps > 0",
+                            f"{_name('bump_height_m')} is required when n_bumps > 0 (n_bumps={value['n_bumps']!r})")
     low_h = 0.0 if sign == "random" else -MAX_BUMP_HEIGHT_M
     height = _interval("bump_height_m", value.get("bump_height_m", 0.0), low_h, MAX_BUMP_HEIGHT_M,
                        "m" + (" (the size; bump_sign='random' picks the sign)" if sign == "random" else ""))

@@ -26,7 +26,7 @@ from pcenv.config import (
     to_dict,
 )
 from pcenv.config.bundled import CONFIG_DIR, KINDS
-from pcenv.config.loader import apply_override, parse_override
+from pcenv.config.loader import ArgumentError, apply_override, did_you_mean, parse_override
 from pcenv.errors import ConfigError, PcenvError
 
 from ._util import base_scenario, with_changes
@@ -1070,3 +1070,43 @@ def test_studies_in_their_own_folder_are_not_listed_or_loaded_as_scenarios():
         assert "study" not in yaml.safe_load((CONFIG_DIR / "scenarios" / f"{name}.yaml").read_text())
     with pytest.raises(ConfigError, match="reproduction study.*pcenv reproduce --study seed-sweep"):
         load_scenario("seed-sweep")
+
+
+# ---------------------------------------------------------------- parameters of Python arguments
+@dataclasses.dataclass(frozen=True)
+class _Args:
+    """Fields as the environments' EnvParams declares them (lenient numbers, own wording)."""
+
+    pair: tuple[float, float] = dataclasses.field(default=(1.0, 1.0), metadata={
+        "lenient": True, "gt": 0.0, "ordered": True, "parse": lambda v: v if isinstance(v, (list, tuple)) else (v, v),
+        "allowed": "must be a number > 0 or a pair (lo, hi)", "error": ArgumentError})
+    count: int = dataclasses.field(default=1, metadata={"lenient": True, "ge": 1, "error": ArgumentError,
+                                                        "allowed": "must be an integer >= 1"})
+    weights: dict[str, float] = dataclasses.field(default_factory=dict)
+    strict: float = 0.0
+
+
+def test_python_argument_fields_read_numpy_and_word_errors_as_arguments():
+    import numpy as np
+
+    a = from_dict(_Args, {"pair": np.float32(2.0), "count": np.int64(3), "weights": {"x": 1}})
+    assert (a.pair, a.count, a.weights) == ((2.0, 2.0), 3, {"x": 1.0}) and type(a.count) is int
+    assert from_dict(_Args, {"pair": ["1.5", 2]}).pair == (1.5, 2.0)  # what float() reads
+    for data, text in [({"pair": (2.0, 1.0)}, "pair=(2.0, 1.0): must be"),  # order: the value as given
+                       ({"pair": (1.0, -3)}, "pair=-3: must be"),  # a bad item: that item, as given
+                       ({"pair": "x"}, "pair='x': must be"), ({"count": 0}, "count=0: must be an integer >= 1"),
+                       ({"count": True}, "count=True: must be")]:
+        with pytest.raises(ArgumentError) as info:
+            from_dict(_Args, data)
+        assert str(info.value).startswith(text) and isinstance(info.value, ConfigError)
+    # the loader's own fields keep their wording and strictness
+    expect_error({"strict": np.float32(1.0)}, "strict", "must be a number", cls=_Args)
+    expect_error({"weights": [1]}, "weights", "must be a mapping", cls=_Args)
+    expect_error({"weights": {"x": "y"}}, "weights.x", "must be a number", cls=_Args)
+    assert to_dict(from_dict(_Args, {"weights": {"x": 2}})) == {"pair": [1.0, 1.0], "count": 1, "weights": {"x": 2.0},
+                                                                "strict": 0.0}
+
+
+def test_did_you_mean():
+    assert did_you_mean("sped_kmh", ["speed_kmh", "n_spans"]) == "; did you mean 'speed_kmh'?"
+    assert did_you_mean("zzz", ["speed_kmh"]) == ""

@@ -44,6 +44,42 @@ def test_spaces_and_layout():
     assert double.offsets_m == (0.0, 200.0)
 
 
+def test_the_entries_say_the_order_and_the_observation_is_gathered_by_them():
+    """Each entry names its signal and index; the plan fills every entry once, the noise goes to the
+    entries' own slots, and the observation is the per-pantograph concatenation it always was."""
+    import math
+
+    from pcenv.envs.observation import SENSOR_GROUPS, SIGNALS, scale_and_clip
+
+    env = DoublePantographEnv(observation="privileged", **QUICK["pcenv/DoublePantograph-v0"])
+    s = env.sensing
+    assert {e.source for e in s.entries} == set(SIGNALS)
+    keys = [(e.source, e.index) for e in s.entries if e.source != "speed_kmh"]  # (one speed for every pantograph)
+    assert len(set(keys)) == len(keys)
+    filled = np.concatenate([np.arange(s.size)[dst] for _, dst, _ in s.plan])
+    assert sorted(filled.tolist()) == list(range(s.size))
+    for g in SENSOR_GROUPS:  # within a group: pantograph by pantograph, collector by collector
+        slots = [i for group, i in s.noise_slots if group == g]
+        per_pantograph = 2 if g in ("force_N", "accel_ms2") else 1
+        assert slots == list(range(len(slots))) and len(slots) == env.n_pantographs * per_pantograph
+    env.reset(seed=0)
+    for _ in range(3):
+        env.step(np.array([0.3, -0.2]))
+    ep, nc = env._ep, env.n_collectors
+    true = s.sense(ep.entry, ep.rec_act[ep.n_rec - 1], ep.rec_Fc[ep.n_rec - 1])
+    meas = s.measure(ep.filt, np.random.default_rng(1))
+    parts, t = [], ep.entry.stepper.t_s
+    for p in range(env.n_pantographs):
+        c = slice(p * nc, (p + 1) * nc)
+        x = env.start_m - env.offsets_m[p] + ep.entry.system.speed_m_s * t
+        ph = 2.0 * math.pi * (x % env._span_m) / env._span_m
+        parts += [meas["force_N"][c], meas["accel_ms2"][c], [meas["frame_disp_m"][p], meas["frame_vel_ms"][p],
+                  meas["actuator_N"][p], ep.speed_kmh, math.sin(ph), math.cos(ph)], ep.ft_hist[:, c].ravel(),
+                  ep.act_hist[:, p], true["contact_N"][c], *s.wire_state(ep.entry, p, t)]
+    raw = np.concatenate([np.asarray(q, dtype=float).ravel() for q in parts])
+    np.testing.assert_array_equal(s.observation(ep, meas, true), scale_and_clip(raw, s.scale, s.low, s.high))
+
+
 def test_default_layouts_fit_their_lines():
     single = PantographEnv()
     assert (single.start_m, single.section_m) == (25.0, (100.0, 400.0))

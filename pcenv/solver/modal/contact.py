@@ -76,7 +76,7 @@ def hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, 
 
 
 @njit(cache=True, fastmath=FM, inline="always")
-def geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, prow, rows, normal, lat):
+def geometry(j, x, q, p, use_state, line, modes, cols, ent_node, ent_type, ent_w, prow, rows, normal, lat):
     """Contact vector of collector j at wire position x (state q, p if use_state).
 
     Fills the wire entries (node, DOF type, weight), the pantograph row ``prow`` (local DOFs),
@@ -84,10 +84,14 @@ def geometry(j, x, q, p, use_state, cat, mod, col, ent_node, ent_type, ent_w, pr
     ``lat`` caches the lateral displacement and rotation of element ``lat[0]``'s nodes in the
     state q (``lat[0] = -1``: none; the caller resets it when q changes; ``-2``: the lateral
     modes are at rest, nothing to read)."""
-    xn, node_dof, nodal, span, n_spans, stag, px0, pdx, pvals, radius, has_w, has_u = cat
-    type_m0, type_width, type_ptr, phi_rows = mod[0], mod[1], mod[2], mod[3]
-    (col_x0, col_off, col_n, kc, y_ref, mu, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h,
-     sensor) = col
+    xn, node_dof, nodal = line.x_m, line.node_dof, line.nodal
+    span, n_spans, stag = line.span_m, line.n_spans, line.stagger_m
+    px0, pdx, pvals, radius = line.profile_x0_m, line.profile_dx_m, line.profile_m, line.wire_radius_m
+    has_w, has_u = line.has_lateral, line.has_axial
+    type_m0, type_width, type_ptr, phi_rows = modes.type_m0, modes.type_width, modes.type_ptr, modes.phi_rows
+    col_off, col_n, y_ref = cols.dof_off, cols.n_dof, cols.y_ref
+    tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h = (cols.tab_z0, cols.tab_dz, cols.tab_nz, cols.tab_rows,
+                                                       cols.tab_n0, cols.tab_h)
     if not (x >= xn[0] and x <= xn[xn.size - 1]):
         return 0, 0.0, 0, 0.0, ERR_OFF_LINE
     e = locate(xn, x)

@@ -23,7 +23,7 @@ What differs from the reference: modes above the cut-off respond quasi-staticall
 residual is kept only within ``residual_reach_m`` between contact points (all of it for
 droppers), the strip surface is read from a 1 mm table (linear interpolation), positional
 irregularities from a 5 mm table, and the records hold the uplift of supports farther than a
-span from every collector every 5 ms, interpolated between. ``tests/solver/test_modal.py`` and
+span from every collector every 5 ms, interpolated between. ``tests/solver/modal/test_stepper.py`` and
 ``docs/benchmarks.md`` compare both solvers.
 """
 
@@ -40,6 +40,8 @@ from pcenv.solver.modal import kernel as kern
 from pcenv.solver.cache import cached_arrays
 from pcenv.solver.modal.model import CatenaryModalModel, build_modal_model, model_key
 from pcenv.solver.modal.propagator import SCHEMES, coefficients, exact_state_step
+from pcenv.solver.modal.structs import (Collectors, Hht, Line, Modes, Pantographs, Records, Settings, State,
+                                       Work)
 from pcenv.solver.modal.surface import surface_table
 from pcenv.solver.result import RawHistory
 from pcenv.solver.system import CoupledSystem, check_time_step
@@ -125,7 +127,7 @@ class ModalStepper:
         c0, c1, c2 = 1 / (beta * h * h), gamma / (beta * h), 1 / (beta * h)
         c3, c4, c5 = 1 / (2 * beta) - 1, 1 - gamma / beta, h * (1 - gamma / (2 * beta))
         self.scale = scale = 1.0 + alpha
-        self._hht = (alpha, scale, c0, c1, c2, c3, c4, c5)
+        self._hht = Hht(alpha, scale, c0, c1, c2, c3, c4, c5)
         dp = cat.params.damping
         w2 = md.omega2
         self._cm = cm = dp.alpha_1_s + dp.beta_s * w2
@@ -149,10 +151,9 @@ class ModalStepper:
                 warnings.warn("the pantographs' mass matrix is singular: they are stepped by HHT-alpha "
                               f"(at dt_s={h:g} s its period error grows with frequency; see docs/solver.md)",
                               RuntimeWarning, stacklevel=3)
-        self._pan = (self.pantograph_scheme == "exact", Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
-                     c2 * Mp + (alpha - (1 + alpha) * c4) * Cp, c3 * Mp - (1 + alpha) * c5 * Cp,
-                     np.ascontiguousarray(Ap_inv.T), self._f_const_p) + tuple(exact_p)
-        self._pan += (self._pan_blocks(),)
+        self._pan = Pantographs(self.pantograph_scheme == "exact", Ap_inv, c0 * Mp + (1 + alpha) * c1 * Cp + alpha * Kp,
+                                c2 * Mp + (alpha - (1 + alpha) * c4) * Cp, c3 * Mp - (1 + alpha) * c5 * Cp,
+                                np.ascontiguousarray(Ap_inv.T), self._f_const_p, *exact_p, self._pan_blocks())
         # line geometry
         geo = cat.geo
         nodal = np.ascontiguousarray(cat._element_tables[3], dtype=float)
@@ -160,9 +161,9 @@ class ModalStepper:
         has_w = bool((md.node_dof[:, 2] >= 0).any())
         has_u = bool((md.node_dof[:, 4] >= 0).any())
         p = cat.params
-        self._cat = (np.ascontiguousarray(geo.x_m, dtype=float), md.node_dof, nodal, float(p.span_length_m),
-                     float(p.n_spans), float(p.stagger_m), self._px0, PROFILE_STEP_M, self._pvals,
-                     float(p.contact_wire.radius_m), has_w, has_u)
+        self._cat = Line(np.ascontiguousarray(geo.x_m, dtype=float), md.node_dof, nodal, float(p.span_length_m),
+                         float(p.n_spans), float(p.stagger_m), self._px0, PROFILE_STEP_M, self._pvals,
+                         float(p.contact_wire.radius_m), has_w, has_u)
         # modal interface data that depend on the time step
         phid = md.phid
         Gdd = (phid * gain) @ phid.T + md.R_dd
@@ -176,10 +177,9 @@ class ModalStepper:
             P = P.reshape(len(md.node_dof), w)
             HR[:, :, a] += (phid[:, m0:m0 + w] * gain[m0:m0 + w]) @ P.T
         dk = cat.dropper_k.astype(float)
-        self._mod = (md.type_m0, md.type_width, md.type_ptr, md.phi_rows, coef, SCHEMES.index(self.scheme),
-                     int(md.reach_nodes),
-                     md.R_node, phid, md.phid_m0, md.phid_m1, Gdd, HR, md.R_dr, self._dropper_x(),
-                     dk, np.asarray(sy.dropper_offset, dtype=float)) + self._blocks()
+        self._mod = Modes(md.type_m0, md.type_width, md.type_ptr, md.phi_rows, coef, SCHEMES.index(self.scheme),
+                          int(md.reach_nodes), md.R_node, phid, md.phid_m0, md.phid_m1, Gdd, HR, md.R_dr,
+                          self._dropper_x(), dk, np.asarray(sy.dropper_offset, dtype=float), *self._blocks())
         # collectors
         nc = len(sy.collectors)
         nl = max(c.n_dof for c in sy.collectors)
@@ -197,7 +197,7 @@ class ModalStepper:
             sensor[j, :, :c.n_dof] = sy.pantographs[c.pantograph].sensor_rows(c.index)
         self._y_ref = np.zeros(nc)
         self._col_x0 = np.array([sy.start_positions_m[c.pantograph] + c.offset_m for c in sy.collectors])
-        self._col = (self._col_x0, np.array([c.dof_offset - n_cat for c in sy.collectors], dtype=np.int64),
+        self._col = Collectors(self._col_x0, np.array([c.dof_offset - n_cat for c in sy.collectors], dtype=np.int64),
                      np.array([c.n_dof for c in sy.collectors], dtype=np.int64),
                      np.array([c.k_c for c in sy.collectors], dtype=float), self._y_ref,
                      np.array([sy.pantographs[c.pantograph].friction_coefficient for c in sy.collectors], dtype=float),
@@ -208,7 +208,7 @@ class ModalStepper:
         npan = sy.n_dof - n_cat
         ni = nc + nd
         self._q_pred, self._v_pred, self._lat_cache = np.zeros(nm), np.zeros(nm), np.full((nc, 5), -1.0)
-        self._wk = (np.zeros((nc, nm)), np.zeros((nc, nl)), np.zeros((nc, 10), dtype=np.int64),
+        self._wk = Work(np.zeros((nc, nm)), np.zeros((nc, nl)), np.zeros((nc, 10), dtype=np.int64),
                     np.zeros((nc, 10), dtype=np.int64), np.zeros((nc, 10)), np.zeros(nc, dtype=np.int64),
                     np.zeros(nc), np.zeros((3, nl)), np.zeros(3), self._q_pred, np.zeros(npan), np.zeros(nm),
                     np.zeros(npan), np.zeros(nm), np.zeros(npan), np.zeros(ni, dtype=np.int64),
@@ -225,6 +225,8 @@ class ModalStepper:
         self._sup_x = np.ascontiguousarray(geo.x_m[self._sup_nodes], dtype=float)
         self._dof_map = {int(d): (i, a) for a in range(5) for i, d in enumerate(md.node_dof[:, a]) if d >= 0}
         self._no_records = _empty_records(self)  # what a run that records nothing passes
+        self._settings = Settings(float(self.dropper_window_m), float(AHEAD_FRACTION * self.dropper_window_m),
+                                  CHECK_EVERY, MAX_SKIP, float(WAKE_M), int(WAKE_SKIP), int(self.max_iter))
         self._no_extra = np.zeros(npan)
 
     def _pan_blocks(self) -> np.ndarray:
@@ -300,7 +302,7 @@ class ModalStepper:
             raise ValueError(f"profile={profile!r}: must be None or a callable x_m -> height (m)")
         self.system.profile = profile
         self._profile_grid()
-        self._cat = self._cat[:8] + (self._pvals,) + self._cat[9:]
+        self._cat = self._cat._replace(profile_m=self._pvals)
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -324,8 +326,8 @@ class ModalStepper:
         ents, phic, prows, offs = [], np.zeros((nc, nm)), [], []
         for j in range(nc):
             e_node, e_type, e_w = np.zeros(10, dtype=np.int64), np.zeros(10, dtype=np.int64), np.zeros(10)
-            prow = np.zeros(self._wk[1].shape[1])
-            rows, normal = np.zeros_like(self._wk[7]), np.zeros(3)
+            prow = np.zeros(self._wk.prow_all.shape[1])
+            rows, normal = np.zeros_like(self._wk.rows), np.zeros(3)
             ne, off, _e, _xi, code = kern.geometry(j, float(self._col_x0[j]), np.zeros(nm), p0, False, self._cat,
                                                     self._mod, self._col, e_node, e_type, e_w, prow, rows, normal,
                                                     np.full(5, -1.0))
@@ -360,14 +362,14 @@ class ModalStepper:
         self._lat_cache[:, 0] = -1.0  # no cached lateral rows of the old state
         self._q_pred[:] = 0.0  # blocks at rest are skipped by the kernel: no stale predictions there
         self._v_pred[:] = 0.0
-        self._st = (q0, np.zeros(nm), np.zeros(nm), p0, np.zeros(npan), np.zeros(npan), f_m.copy(), fnl_p,
+        self._st = State(q0, np.zeros(nm), np.zeros(nm), p0, np.zeros(npan), np.zeros(npan), f_m.copy(), fnl_p,
                     np.zeros(nm), np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.int64),
                     np.zeros(3, dtype=np.int64), np.zeros((nc, 3)), np.full(nd, np.nan),
                     np.zeros(nd, dtype=np.int64), self._live(q0, f_m))
         self.step_index = 0
         view = self.u
         for j, c in enumerate(sy.collectors):
-            self._st[15][j] = sy.contact_geometry(c, float(self._col_x0[j]), view).normal
+            self._st.normal[j] = sy.contact_geometry(c, float(self._col_x0[j]), view).normal
 
     def _live(self, q0: np.ndarray, f_m: np.ndarray) -> np.ndarray:
         """Blocks of modes not at rest in the initial state."""
@@ -380,32 +382,32 @@ class ModalStepper:
 
     @property
     def lam_c(self) -> np.ndarray:
-        return self._st[10]
+        return self._st.lam_c
 
     @property
     def lam_d(self) -> np.ndarray:
-        return self._st[11]
+        return self._st.lam_d
 
     @property
     def contact_normal(self) -> np.ndarray:
         """(n_collectors, 3): the unit surface normal at each contact in the current state, the
         direction of the contact force ``lam_c`` (its Y component gives the vertical force)."""
-        return self._st[15]
+        return self._st.normal
 
     @property
     def iterations(self) -> int:
         """Active-set iterations of the last step (0 before the first)."""
-        return int(self._st[14][2])
+        return int(self._st.counters[2])
 
     @property
     def slack_droppers(self) -> int:
-        return int(self._st[12].sum())
+        return int(self._st.act_d.sum())
 
     @property
     def missed_slack(self) -> int:
         """Droppers a check outside the watched window found slack after skipping checks (they may
         have slackened unwatched)."""
-        return int(self._st[14][1])
+        return int(self._st.counters[1])
 
     @property
     def u(self):
@@ -439,19 +441,19 @@ class ModalStepper:
         n_out = n_steps // output_every + 1
         rec = _empty_records(self, n_out)
         # row 0: the initial state
-        rec[0][0] = 0.0
+        rec.t_s[0] = 0.0
         for j, c in enumerate(system.collectors):
-            rec[1][0, j] = self._col_x0[j]
+            rec.collector_x_m[0, j] = self._col_x0[j]
             normal = self.contact_normal[j]
             lam = self.lam_c[j]
-            rec[2][0, j] = lam * normal[1]
-            rec[3][0, j] = lam * normal
-            rec[3][0, j, 0] += system.pantographs[c.pantograph].friction_coefficient * max(lam, 0.0)
+            rec.contact_force_N[0, j] = lam * normal[1]
+            rec.contact_force_xyz_N[0, j] = lam * normal
+            rec.contact_force_xyz_N[0, j, 0] += system.pantographs[c.pantograph].friction_coefficient * max(lam, 0.0)
             sensor = system.pantographs[c.pantograph].sensor_rows(c.index)
-            q = self._st[3][c.dof_offset - self.n_cat:c.dof_offset - self.n_cat + c.n_dof]
-            rec[4][0, j] = sensor[1] @ q
-        rec[6][0] = self.catenary_value(system.catenary.support_uplift_dofs, 0)
-        rec[7][0] = self.slack_droppers
+            q = self._st.p[c.dof_offset - self.n_cat:c.dof_offset - self.n_cat + c.n_dof]
+            rec.collector_disp_m[0, j] = sensor[1] @ q
+        rec.support_uplift_m[0] = self.catenary_value(system.catenary.support_uplift_dofs, 0)
+        rec.slack_droppers[0] = self.slack_droppers
         chunk = max(output_every, (2000 // output_every) * output_every)
         done, k = 0, 1
         while done < n_steps:
@@ -461,10 +463,14 @@ class ModalStepper:
             done += n
             if progress is not None:
                 progress(n)
-        _fill_supports(rec[0], rec[6])
-        hist = RawHistory(t_s=rec[0], collector_x_m=rec[1], contact_force_N=rec[2], collector_disp_m=rec[4],
-                          collector_accel_ms2=rec[5][:, :, 1].copy(), support_uplift_m=rec[6], slack_droppers=rec[7],
-                          active_set_iterations=rec[8], contact_force_xyz_N=rec[3], collector_accel_xyz_ms2=rec[5])
+        _fill_supports(rec.t_s, rec.support_uplift_m)
+        hist = RawHistory(t_s=rec.t_s, collector_x_m=rec.collector_x_m, contact_force_N=rec.contact_force_N,
+                          collector_disp_m=rec.collector_disp_m,
+                          collector_accel_ms2=rec.collector_accel_xyz_ms2[:, :, 1].copy(),
+                          support_uplift_m=rec.support_uplift_m, slack_droppers=rec.slack_droppers,
+                          active_set_iterations=rec.active_set_iterations,
+                          contact_force_xyz_N=rec.contact_force_xyz_N,
+                          collector_accel_xyz_ms2=rec.collector_accel_xyz_ms2)
         return hist
 
     def run(self, n_steps: int, extra_force=None, rec=None, record_every: int = 0, rec0: int = 0) -> int:
@@ -481,9 +487,8 @@ class ModalStepper:
                 _announce_compilation()
         code, step, n_rec = kern.run_steps(
             int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
-            self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, f_extra_p,
-            float(self.dropper_window_m), float(AHEAD_FRACTION * self.dropper_window_m), CHECK_EVERY, MAX_SKIP,
-            float(WAKE_M), int(WAKE_SKIP), int(self.max_iter), int(record_every), int(rec0))
+            self._settings, self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, f_extra_p,
+            int(record_every), int(rec0))
         if code:
             self.step_index = step
             raise SimulationError(_ERRORS[code], step=step, time_s=step * self.dt_s)
@@ -507,12 +512,12 @@ class ModalStepper:
     def _modal_acceleration(self) -> np.ndarray:
         """Modal accelerations from the equations of motion (the exact scheme does not carry them)."""
         st = self._st
-        return st[6] + st[8] - self._cm * st[1] - self.model.omega2 * st[0]
+        return st.fnl_m + st.fex_m_prev - self._cm * st.qd - self.model.omega2 * st.q
 
     def catenary_value(self, dofs, which: int) -> np.ndarray:
         """Displacement (0), velocity (1) or acceleration (2) of catenary DOFs from the modes
         (NaN for DOFs that are not the contact wire's)."""
-        vec = self._modal_acceleration() if which == 2 and self.scheme == "exact" else self._st[which]
+        vec = self._modal_acceleration() if which == 2 and self.scheme == "exact" else self._st[which]  # q, qd, qdd
         md = self.model
         out = np.full(len(dofs), np.nan)
         for i, d in enumerate(np.asarray(dofs, dtype=int)):
@@ -539,7 +544,7 @@ class _StateView:
     def __getitem__(self, key):
         st = self.st
         n_cat = st.n_cat
-        pan = st._st[3 + self.which]
+        pan = st._st[3 + self.which]  # p, pd, pdd
         if isinstance(key, slice):
             start, stop, step = key.indices(st.system.n_dof)
             if start >= n_cat and step == 1:
@@ -569,9 +574,9 @@ def _empty_records(st: "ModalStepper", n: int = 1):
     evaluated every SUPPORT_EVERY_S only (see :func:`_fill_supports`)."""
     nc, n_sup = len(st.system.collectors), len(st._sup_nodes)
     every = np.array([max(1, int(round(SUPPORT_EVERY_S / st.dt_s)))], dtype=np.int64)
-    return (np.zeros(n), np.zeros((n, nc)), np.zeros((n, nc)), np.zeros((n, nc, 3)), np.zeros((n, nc)),
-            np.zeros((n, nc, 3)), np.zeros((n, n_sup)), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
-            st._sup_nodes, st._sup_x, every)
+    return Records(np.zeros(n), np.zeros((n, nc)), np.zeros((n, nc)), np.zeros((n, nc, 3)), np.zeros((n, nc)),
+                   np.zeros((n, nc, 3)), np.zeros((n, n_sup)), np.zeros(n, dtype=np.int64),
+                   np.zeros(n, dtype=np.int64), st._sup_nodes, st._sup_x, every)
 
 
 def _fill_supports(t_s: np.ndarray, uplift: np.ndarray) -> None:

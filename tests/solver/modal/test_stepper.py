@@ -200,7 +200,7 @@ def test_a_non_finite_state_stops_with_step_and_time():
     s = load_scenario("en50318", QUICK + ["end_m=150", "section_m=[60, 140]"])
     st = ModalStepper(build_system(s), s.solver.dt_s)
     st.run(10)
-    st._st[0][5] = np.nan
+    st._st.q[5] = np.nan
     with pytest.raises(SimulationError, match=r"step 11 .*non-finite"):
         st.run(5)
 

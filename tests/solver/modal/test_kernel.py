@@ -39,19 +39,19 @@ def test_blocks_at_rest_are_skipped_without_changing_the_result():
     same bits."""
     s = load_scenario("seed-350-hybrid", SEED_QUICK)
     st = ModalStepper(build_system(s), s.solver.dt_s)
-    blk, type_blk = st._mod[-2], st._mod[-1]
+    blk, type_blk = st._mod.blk, st._mod.type_blk
     lateral = int(type_blk[2])
     st.run(400)
-    live = st._st[-1]
+    live = st._st.live
     assert not live[lateral] and live[int(type_blk[0])]
     a, b = blk[lateral]
-    assert b > a and np.all(st._st[0][a:b] == 0.0)
-    lam, q = st.lam_c.copy(), st._st[0].copy()
+    assert b > a and np.all(st._st.q[a:b] == 0.0)
+    lam, q = st.lam_c.copy(), st._st.q.copy()
     st.reset()
-    st._st[-1][:] = True  # every block stepped
+    st._st.live[:] = True  # every block stepped
     st.run(400)
     assert np.array_equal(st.lam_c, lam)
-    assert np.array_equal(st._st[0], q)
+    assert np.array_equal(st._st.q, q)
 
 
 def test_far_supports_are_interpolated_and_near_ones_exact(monkeypatch):
@@ -95,12 +95,12 @@ def _force_and_slack_outside(system, dt_s, window_m, behind_m=20.0, ahead_m=10.0
     st = ModalStepper(system, dt_s, dropper_window_m=window_m, scheme=scheme)
     n = 2500
     lam = np.zeros((n, len(system.collectors)))
-    x_d = st._mod[14]
+    x_d = st._mod.drop_x
     outside = 0
     for i in range(n):
         st.step()
         lam[i] = st.lam_c
-        d = np.flatnonzero(st._st[12])
+        d = np.flatnonzero(st._st.act_d)
         x = st._col_x0[0] + st.t_s * system.speed_m_s
         outside += int(np.count_nonzero((x_d[d] < x - behind_m) | (x_d[d] > x + ahead_m)))
     return lam, outside, st
