@@ -5,10 +5,12 @@
 runtime objects and stay with the environment). :meth:`EnvParams.from_mapping` checks a mapping of
 them through :func:`pcenv.config.loader.from_dict`: type hints, bounds and each argument's own
 reader, every error an :class:`~pcenv.config.loader.ArgumentError` (a ``ConfigError``, hence a
-``ValueError``) worded ``name=value: allowed``; a mistyped name gets the closest one suggested.
+``ValueError``) worded ``name=value: allowed`` (an override string that is not ``key=value`` gets
+the scenario loader's own ``ConfigError``); a mistyped name gets the closest one suggested.
 Each field holds the checked value in one form: ranges as (lo, hi) pairs, the reward weights and
 sensor settings complete, the actuator as :class:`~pcenv.envs.actuator.ActuatorParams`, so
-``from_mapping(params.to_dict()) == params``.
+``from_mapping(params.to_dict()) == params`` (the free-form mappings, ``catenary``,
+``surface_irregularity`` and ``defects``, come back with lists where they held tuples).
 
 What needs the built scenario stays with the environment: the catenary's content, ``hht_alpha``,
 ``start_m`` and ``section_m`` (checked by the scenario loader, after the overrides, which may set

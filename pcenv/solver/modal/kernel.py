@@ -11,8 +11,8 @@ A step runs in named phases: :func:`place_contacts`, :func:`predict_free_motion`
 :func:`select_interfaces`, :func:`interface_flexibility`, :func:`solve_active_set`,
 :func:`apply_interface_forces`, then :func:`contact_normals` and :func:`write_record` where a
 record is due. The data are the named tuples of :mod:`pcenv.solver.modal.structs` (``Line``,
-``Modes``, ``Pantographs``, ``Collectors``: fixed; ``State``: updated in place; ``Work``;
-``Records``).
+``Modes``, ``Pantographs``, ``Collectors``: set up by the stepper, not changed by a step;
+``State``: updated in place; ``Work``; ``Records``).
 """
 
 
@@ -88,8 +88,10 @@ def update_row(src, phic, phid, k0, k1):
 
 
 # ---------------------------------------------------------------------------- the step's phases
-# Each phase is inlined into run_steps (inline="always": one compiled loop, as fast as one
-# function); they read and write the named structures of pcenv.solver.modal.structs in place.
+# Each phase is inlined into run_steps (inline="always": one compiled loop); they read and write
+# the named structures of pcenv.solver.modal.structs in place. numba counts references to every
+# array of a tuple it assigns, so each phase's arguments cost a few hundred counter updates per
+# step (docs/benchmarks.md, "The kernel's named structures and phases").
 
 
 @njit(cache=True, fastmath=FM, inline="always")

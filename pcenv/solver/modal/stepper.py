@@ -517,7 +517,7 @@ class ModalStepper:
     def catenary_value(self, dofs, which: int) -> np.ndarray:
         """Displacement (0), velocity (1) or acceleration (2) of catenary DOFs from the modes
         (NaN for DOFs that are not the contact wire's)."""
-        vec = self._modal_acceleration() if which == 2 and self.scheme == "exact" else self._st[which]  # q, qd, qdd
+        vec = self._modal_acceleration() if which == 2 and self.scheme == "exact" else (self._st.q, self._st.qd, self._st.qdd)[which]
         md = self.model
         out = np.full(len(dofs), np.nan)
         for i, d in enumerate(np.asarray(dofs, dtype=int)):
@@ -544,7 +544,7 @@ class _StateView:
     def __getitem__(self, key):
         st = self.st
         n_cat = st.n_cat
-        pan = st._st[3 + self.which]  # p, pd, pdd
+        pan = (st._st.p, st._st.pd, st._st.pdd)[self.which]
         if isinstance(key, slice):
             start, stop, step = key.indices(st.system.n_dof)
             if start >= n_cat and step == 1:

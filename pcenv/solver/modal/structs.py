@@ -144,7 +144,8 @@ class State(NamedTuple):
 
 
 class Work(NamedTuple):
-    """Work arrays of one step (no meaning between steps, except ``lat_c``, the lateral cache)."""
+    """Work arrays of one step. Kept between steps: ``lat_c`` (the lateral cache) and ``q_pred``,
+    ``v_pred`` in the blocks at rest, which the kernel skips and which must stay zero (reset zeroes them)."""
 
     phic: np.ndarray  # (nc, nm) modal contact vectors
     prow_all: np.ndarray  # (nc, nl) contact rows in the collectors' DOFs
