@@ -20,6 +20,8 @@ from pathlib import Path
 
 import yaml
 
+from pcenv.config.loader import OverrideError
+from pcenv.config.loader import parse_override as _parse_override
 from pcenv.errors import ConfigError, first_line
 from pcenv.evaluation.protocol import EVAL_SEED, TEST_SEED
 
@@ -110,19 +112,21 @@ def load_hyperparams(algo: str, env_id: str, path: str | Path | None = None) -> 
     return copy.deepcopy(entry), str(file)
 
 
+_OVERRIDE_ERRORS = {"form": "must be KEY=VALUE, e.g. n_timesteps=5000 or env_kwargs.speed_kmh=300",
+                    "key": "must be KEY=VALUE with a dotted KEY, e.g. policy_kwargs.net_arch=[64,64]"}
+
+
 def parse_override(text: str) -> tuple[str, object]:
-    """``"a.b=value"`` -> ("a.b", yaml.safe_load("value"))."""
-    if not isinstance(text, str) or "=" not in text:
-        raise ConfigError("--set", text, "must be KEY=VALUE, e.g. n_timesteps=5000 or env_kwargs.speed_kmh=300")
-    key, raw = text.split("=", 1)
-    key = key.strip()
-    if not key or any(not part for part in key.split(".")):
-        raise ConfigError("--set", text, "must be KEY=VALUE with a dotted KEY, e.g. policy_kwargs.net_arch=[64,64]")
+    """``"a.b=value"`` -> ("a.b", yaml.safe_load("value")), None for a blank value
+    (:func:`pcenv.config.loader.parse_override`, its errors worded for ``--set``)."""
+    if not isinstance(text, str):
+        raise ConfigError("--set", text, _OVERRIDE_ERRORS["form"])
     try:
-        value = yaml.safe_load(raw) if raw.strip() else None
-    except yaml.YAMLError as exc:
-        raise ConfigError("--set", text, f"the value is not valid YAML ({str(exc).splitlines()[0]})") from None
-    return key, value
+        return _parse_override(text, empty=None)
+    except OverrideError as exc:
+        allowed = (_OVERRIDE_ERRORS[exc.part] if exc.part in _OVERRIDE_ERRORS
+                   else f"the value is not valid YAML ({first_line(exc.reason)})")
+        raise ConfigError("--set", text, allowed) from None
 
 
 def apply_overrides(hp: dict, overrides) -> tuple[dict, list[str]]:

@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from pcenv.config.schema import ScenarioParams
-from pcenv.solver.build import build_system, make_stepper, modal_options  # noqa: F401 (part of this module's API)
+from pcenv.solver.build import build_system, make_stepper
 from pcenv.solver.result import SimulationResult
 
 

@@ -33,7 +33,7 @@ def run(args: list[str]) -> None:
     import time
 
     from pcenv.config import load_scenario
-    from pcenv.simulation import build_system, modal_options
+    from pcenv.solver.build import build_system, modal_options
     from pcenv.solver.modal import kernel as modal_kernel
     from pcenv.solver.modal import ModalStepper
 

@@ -309,7 +309,7 @@ def test_defaults_are_off():
 
 def test_end_to_end_en50318():
     """The new fields go from a scenario override into the statics and the running surface."""
-    from pcenv.simulation import build_system
+    from pcenv.solver.build import build_system
 
     s = _scenario_with({"random_profile": dict(GOOD_RP, step_m=0.1),
                         "dropper_errors": {"seed": 2, "std_m": 0.003, "max_abs_m": 0.008}})

@@ -31,6 +31,7 @@ import numpy as np
 from pcenv.errors import ConfigError
 
 _HINTS: dict[type, dict[str, Any]] = {}
+NOT_A_NUMBER = "must be a number"  # what lenient_float says of a value float() cannot read
 _YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
 
 
@@ -137,14 +138,8 @@ def _convert(tp: Any, value: Any, path: str, lenient: bool = False) -> Any:
         if isinstance(value, bool) or not isinstance(value, (int, np.integer) if lenient else int):
             raise ConfigError(path, value, "must be an integer")
         return int(value) if lenient else value
-    if tp is float and lenient:  # what Python's float() reads: numpy scalars, numeric strings...
-        try:
-            number = float(value)
-        except (TypeError, ValueError):
-            raise ConfigError(path, value, "must be a number") from None
-        if isinstance(value, bool) or not math.isfinite(number):
-            raise ConfigError(path, value, "must be a finite number")
-        return number
+    if tp is float and lenient:
+        return lenient_float(value, path)
     if tp is float:
         if isinstance(value, str) and _YAML12_FLOAT.fullmatch(value.strip()):
             value = float(value)  # PyYAML (YAML 1.1) reads 1e5 and 1.8e7 as strings
@@ -162,6 +157,21 @@ def _convert(tp: Any, value: Any, path: str, lenient: bool = False) -> Any:
             raise ConfigError(path, value, "must be a string")
         return value
     raise TypeError(f"unsupported field type {tp!r} at {path}")  # a bug in the schema, not input
+
+
+def lenient_float(value: Any, path: str = "") -> float:
+    """``value`` as a finite float, read as Python code gives numbers: anything ``float()`` reads
+    (ints, floats, numpy scalars, numeric strings...), bools refused. The one check of a lenient
+    number (the fields with ``lenient`` metadata, the environments' reset options and other Python
+    arguments); a :class:`ConfigError` at ``path`` otherwise: :data:`NOT_A_NUMBER` where ``float()``
+    cannot read it, "must be a finite number" for a bool or a non-finite number."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(path, value, NOT_A_NUMBER) from None
+    if isinstance(value, bool) or not math.isfinite(number):
+        raise ConfigError(path, value, "must be a finite number")
+    return number
 
 
 def _by_kind(options) -> dict:
@@ -277,20 +287,32 @@ def _yaml_errors() -> tuple:
     return (yaml.YAMLError, ValueError, TypeError, AttributeError, RecursionError, OverflowError)
 
 
-def parse_override(text: str) -> tuple[str, Any]:
-    """Split ``dotted.key=value``; the value is parsed as YAML (numbers, lists, null...)."""
+class OverrideError(ConfigError):
+    """A ``key=value`` string :func:`parse_override` cannot read; ``part`` says what is wrong:
+    ``"form"`` (no ``=``), ``"key"`` (not a dotted path) or ``"value"`` (not YAML; ``reason`` is
+    the YAML error), so that callers with their own wording can reword it."""
+
+    def __init__(self, path: str, value: object, allowed: str, part: str, reason: BaseException | None = None):
+        super().__init__(path, value, allowed)
+        self.part, self.reason = part, reason
+
+
+def parse_override(text: str, empty: Any = "") -> tuple[str, Any]:
+    """Split ``dotted.key=value`` at the first ``=`` (the key stripped); the value is parsed as YAML
+    (numbers, lists, null...), ``empty`` where it is blank. The one reader of ``key=value`` strings
+    (scenario overrides, ``pcenv train --set``, ``--env-kwarg``); errors are :class:`OverrideError`."""
     import yaml
 
     if "=" not in text:
-        raise ConfigError("--set", text, "must look like dotted.key=value")
+        raise OverrideError("--set", text, "must look like dotted.key=value", "form")
     key, raw = text.split("=", 1)
     key = key.strip()
     if not key or any(not part for part in key.split(".")):
-        raise ConfigError("--set", text, "the key must be a dotted path such as speed_kmh")
+        raise OverrideError("--set", text, "the key must be a dotted path such as speed_kmh", "key")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else ""
+        value = yaml.safe_load(raw) if raw.strip() else empty
     except _yaml_errors() as exc:
-        raise ConfigError(key, raw, f"is not a valid YAML value ({exc.__class__.__name__})") from None
+        raise OverrideError(key, raw, f"is not a valid YAML value ({exc.__class__.__name__})", "value", exc) from None
     return key, value
 
 

@@ -15,6 +15,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from pcenv.envs.reward import target_mean_force_N
+
 
 @dataclass(frozen=True)
 class ObsLayout:
@@ -83,9 +85,11 @@ class ObsLayout:
         return np.mod(np.arctan2(obs[:, self.span_sin], obs[:, self.span_cos]), 2.0 * math.pi)
 
     def target_N(self, speed_kmh: np.ndarray) -> np.ndarray:
+        """The target mean force per row (N): the env's ``target_force_N``, or EN 50367's F_m at the
+        speed (:func:`pcenv.envs.reward.target_mean_force_N`, as the reward's)."""
         if self.target_force_N is not None:
             return np.full_like(speed_kmh, self.target_force_N)
-        return 0.00097 * np.asarray(speed_kmh, dtype=float) ** 2 + 70.0  # EN 50367 F_m, as target_mean_force_N
+        return target_mean_force_N(np.asarray(speed_kmh, dtype=float))
 
 
 class Controller:

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pcenv.config.loader import ArgumentError
+from pcenv.config.loader import NOT_A_NUMBER, ArgumentError, lenient_float
+from pcenv.errors import ConfigError
 
 ACTUATOR_LOCATIONS = ("frame", "head")
 
@@ -25,10 +26,11 @@ def action_to_command_N(action: np.ndarray, max_force_N: float) -> np.ndarray:
 
 def _finite(name: str, value, allowed: str, low: float | None = None, strict: bool = False) -> float:
     try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ArgumentError(name, value, f"must be a number; {allowed}") from None
-    if isinstance(value, bool) or not math.isfinite(v) or (low is not None and (v <= low if strict else v < low)):
+        v = lenient_float(value, name)
+    except ConfigError as exc:  # (not a number at all, or a bool or a non-finite one)
+        raise ArgumentError(name, value, f"{exc.allowed}; {allowed}" if exc.allowed == NOT_A_NUMBER
+                            else allowed) from None
+    if low is not None and (v <= low if strict else v < low):
         raise ArgumentError(name, value, allowed)
     return v
 

@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pcenv.config.loader import ArgumentError
+from pcenv.config.loader import ArgumentError, lenient_float
+from pcenv.errors import ConfigError
 
 SENSOR_GROUPS = ("force_N", "accel_ms2", "frame_disp_m", "frame_vel_ms", "actuator_N")
 DEFAULT_SENSOR_NOISE_STD = {"force_N": 2.0, "accel_ms2": 2.0, "frame_disp_m": 5e-4, "frame_vel_ms": 5e-3,
@@ -155,11 +156,10 @@ def _sensor_dict(arg: str, given, defaults: dict, what: str) -> dict:
             out[key] = None
             continue
         try:
-            v = float(value)
-        except (TypeError, ValueError):
+            v = lenient_float(value)
+        except ConfigError:
             v = math.nan
-        ok = math.isfinite(v) and (v >= 0 if what == "std" else v > 0) and not isinstance(value, bool)
-        if not ok:
+        if not (v >= 0 if what == "std" else v > 0):  # (False for NaN)
             need = "a finite std >= 0 (in the group's unit)" if what == "std" else "None or a cutoff > 0 Hz"
             raise ArgumentError(f"{arg}[{key!r}]", value, f"must be {need}")
         out[key] = v
@@ -174,11 +174,6 @@ def sensor_noise_std(given) -> dict[str, float]:
 def sensor_cutoff_hz(given) -> dict[str, float | None]:
     """Low-pass cutoff per group (Hz or None): the defaults updated by ``given`` (``sensor_cutoff_hz``)."""
     return _sensor_dict("sensor_cutoff_hz", given, DEFAULT_SENSOR_CUTOFF_HZ, "cutoff")
-
-
-def sensor_settings(noise_std, cutoff_hz) -> tuple[dict[str, float], dict[str, float | None]]:
-    """Noise std per group (defaults updated by ``noise_std``) and low-pass cutoffs (Hz or None)."""
-    return sensor_noise_std(noise_std), sensor_cutoff_hz(cutoff_hz)
 
 
 def lowpass_gain(cutoff_hz: float | None, dt_s: float) -> float:

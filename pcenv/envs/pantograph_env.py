@@ -17,7 +17,7 @@ from gymnasium import spaces
 
 from pcenv.catenary.geometry import build_geometry
 from pcenv.config.bundled import available, load_raw, resolve_scenario_dict
-from pcenv.config.loader import ArgumentError, from_dict, to_dict
+from pcenv.config.loader import ArgumentError, from_dict, lenient_float, to_dict
 from pcenv.config.schema import CatenaryParams, ScenarioParams
 from pcenv.envs import _docs
 from pcenv.envs.actuator import Actuator, action_to_command_N
@@ -29,7 +29,7 @@ from pcenv.envs.sensing import Sensing
 from pcenv.envs.stepper import modal_stepper, reference_stepper
 from pcenv.envs.surface import SEED_MAX, draw_surface, episode_profile, parse_surface
 from pcenv.envs.systems import build_env_system
-from pcenv.errors import SimulationError
+from pcenv.errors import ConfigError, SimulationError
 from pcenv.pantograph import Pantograph, build_pantograph
 from pcenv.solver.build import make_stepper
 
@@ -56,12 +56,12 @@ def _bad(name: str, value, allowed: str) -> ArgumentError:
 
 
 def _number(name: str, value, allowed: str) -> float:
-    """A finite number > 0 (a reset option)."""
+    """A finite number > 0 (a reset option): the loader's lenient number, worded as ``allowed``."""
     try:
-        v = float(value)
-    except (TypeError, ValueError):
+        v = lenient_float(value, name)
+    except ConfigError:
         raise _bad(name, value, allowed) from None
-    if isinstance(value, bool) or not math.isfinite(v) or v <= 0.0:
+    if v <= 0.0:
         raise _bad(name, value, allowed)
     return v
 

@@ -17,16 +17,20 @@ import math
 
 import numpy as np
 
-from pcenv.config.loader import ArgumentError
+from pcenv.config.loader import ArgumentError, lenient_float
+from pcenv.errors import ConfigError
 
 REWARD_TERMS = ("force", "contact_loss", "effort", "rate", "failure")
 DEFAULT_REWARD_WEIGHTS = {"force": 1.0, "contact_loss": 10.0, "effort": 0.01, "rate": 0.05, "failure": 1.0}
 SIGMA_SHARE = 0.3  # EN 50367: sigma_max = 0.3 F_m
 
 
-def target_mean_force_N(speed_kmh: float) -> float:
-    """EN 50367 target mean contact force for AC lines, F_m = 0.00097 v^2 + 70 N (v in km/h)."""
-    return 0.00097 * float(speed_kmh) ** 2 + 70.0
+def target_mean_force_N(speed_kmh):
+    """EN 50367 target mean contact force for AC lines, F_m = 0.00097 v^2 + 70 N (v in km/h): a
+    float for a number, elementwise for a numpy array (the controllers' batches). The one place of
+    the formula."""
+    v = np.asarray(speed_kmh, dtype=float) if isinstance(speed_kmh, np.ndarray) else float(speed_kmh)
+    return 0.00097 * v ** 2 + 70.0
 
 
 def reward_weights(weights) -> dict[str, float]:
@@ -42,10 +46,10 @@ def reward_weights(weights) -> dict[str, float]:
             raise ArgumentError(f"reward_weights[{key!r}]", value, "unknown term",
                                 f"reward_weights[{key!r}]: unknown term; allowed are {list(REWARD_TERMS)}")
         try:
-            v = float(value)
-        except (TypeError, ValueError):
+            v = lenient_float(value)
+        except ConfigError:
             v = math.nan
-        if isinstance(value, bool) or not math.isfinite(v) or v < 0:
+        if not v >= 0:  # (False for NaN)
             raise ArgumentError(f"reward_weights[{key!r}]", value, "must be a finite weight >= 0")
         out[key] = v
     return out

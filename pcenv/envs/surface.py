@@ -11,12 +11,11 @@ its seed alone.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from pcenv.config.loader import ArgumentError, from_dict
+from pcenv.config.loader import ArgumentError, from_dict, lenient_float
 from pcenv.config.schema import IrregularityParams, LocalDefect, RandomProfile
 from pcenv.errors import ConfigError
 from pcenv.irregularity import surface_profile
@@ -75,12 +74,9 @@ def _value(key: str, v, allowed: str, integer: bool) -> float:
             raise _bad(key, v, allowed)
         return int(v)
     try:
-        x = float(v)
-    except (TypeError, ValueError):
+        return lenient_float(v)
+    except ConfigError:
         raise _bad(key, v, allowed) from None
-    if not math.isfinite(x):
-        raise _bad(key, v, allowed)
-    return x
 
 
 def _interval(key: str, value, low: float, high: float, unit: str, strict_low: bool = False,

@@ -6,22 +6,26 @@ import json
 import sys
 from pathlib import Path
 
-import yaml
-
 
 def _kwargs(items: list[str], flag: str) -> dict:
+    from pcenv.config.loader import OverrideError, parse_override
+    from pcenv.errors import first_line
+
     out = {}
     for text in items:
-        key, sep, value = text.partition("=")
-        if not sep or not key:
-            raise ValueError(f"{flag} {text!r}: must be KEY=VALUE (VALUE read as YAML)")
+        try:
+            key, value = parse_override(text, empty=None)
+        except OverrideError as exc:
+            if exc.part == "value":
+                raise ValueError(f"{flag} {text!r}: VALUE is not valid YAML ({first_line(exc.reason)})") from None
+            raise ValueError(f"{flag} {text!r}: must be KEY=VALUE (VALUE read as YAML)") from None
         *parents, leaf = key.split(".")
         node = out
         for part in parents:  # actuator.location=head -> {"actuator": {"location": "head"}}
             node = node.setdefault(part, {})
             if not isinstance(node, dict):
                 raise ValueError(f"{flag} {text!r}: {part} is already given a value, not a mapping")
-        node[leaf] = yaml.safe_load(value)
+        node[leaf] = value
     return out
 
 

@@ -6,7 +6,8 @@ import pytest
 from pcenv.config import load_pantograph, load_scenario
 from pcenv.pantograph import build_pantograph
 from pcenv.pantograph.strip import TABLE2_HZ
-from pcenv.simulation import build_system, simulate
+from pcenv.simulation import simulate
+from pcenv.solver.build import build_system
 from pcenv.solver.reference import integrate
 from tests.conftest import QUICK
 

@@ -89,9 +89,8 @@ def update_row(src, phic, phid, k0, k1):
 
 # ---------------------------------------------------------------------------- the step's phases
 # Each phase is inlined into run_steps (inline="always": one compiled loop); they read and write
-# the named structures of pcenv.solver.modal.structs in place. numba counts references to every
-# array of a tuple it assigns, so each phase's arguments cost a few hundred counter updates per
-# step (docs/benchmarks.md, "The kernel's named structures and phases").
+# the named structures of pcenv.solver.modal.structs in place. run_steps is compiled without numba's
+# runtime (see there), so handing a phase the structures costs no reference counting.
 
 
 @njit(cache=True, fastmath=FM, inline="always")
@@ -113,7 +112,8 @@ def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
     fm0 = type_m0[4]
     fm1 = fm0 + type_width[4]  # friction acts on the axial DOFs: only those modes take it
     fex_m[fm0:fm1] = 0.0
-    fex_p[:] = f_extra_p
+    for i in range(fex_p.size):  # (a slice assignment would need numba's runtime: see run_steps)
+        fex_p[i] = f_extra_p[i]
     for j in range(nc):
         ne, off, e, xi, code = geometry(j, x_all[j], q, p, True, line, modes, cols, ent_node[j], ent_type[j],
                                          ent_w[j], prow_all[j], rows, normal, lat_c[j])
@@ -627,7 +627,13 @@ def write_record(r, t1, all_supports, iters, line, modes, cols, state, work, rec
 
 
 # ---------------------------------------------------------------------------- the run
-@njit(cache=True, fastmath=FM)
+# _nrt=False: compiled without numba's runtime (NRT). The kernel allocates nothing (every buffer is
+# in Work, made by the stepper) and the caller holds every array for the whole call, so the
+# runtime's only work here would be reference counting: numba counts every array of a tuple it
+# assigns, i.e. each phase's structures, several hundred atomic updates per step (about 9 % of the
+# kernel's time on en50318 before; docs/benchmarks.md). Anything that allocates (a new array, a slice
+# assignment that broadcasts) fails to compile here: "NRT required but not enabled".
+@njit(cache=True, fastmath=FM, _nrt=False)
 def run_steps(n_steps, step0, dt, speed, hht, cfg, line, modes, pans, cols, state, work, rec, f_extra_p,
               record_every, rec0):
     """Advance n_steps (the structures of pcenv.solver.modal.structs; ``f_extra_p`` the extra

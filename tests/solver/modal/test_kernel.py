@@ -162,3 +162,16 @@ def test_a_step_with_pantograph_forces_alone_equals_the_step_with_the_full_vecto
     for bad in (np.zeros(sy.n_dof), np.zeros(1)):
         with pytest.raises(ValueError, match=r"force_N must have shape"):
             b.step_pantographs(bad)
+
+
+def test_the_kernel_is_compiled_without_reference_counting():
+    """run_steps hands its phases the named structures once per step; with numba's runtime each hand-over
+    counts references to every array in them (several hundred atomic updates a step, docs/benchmarks.md).
+    Compiled without the runtime, the kernel must not allocate: the stepper's Work holds every buffer."""
+    from pcenv.solver.modal import kernel
+
+    assert kernel.run_steps.targetoptions.get("_nrt") is False
+    src = open(kernel.__file__).read()
+    body = src[src.index("def place_contacts("):src.index("# numba keys each cached function")]
+    for allocating in ("np.empty", "np.zeros", "np.ones", "np.array(", ".copy()"):
+        assert allocating not in body, allocating

@@ -1,0 +1,105 @@
+"""The actuator's bound on the protocol's test episodes: the best open-loop command per episode.
+
+For every test speed and episode of ``pcenv evaluate`` (same environment arguments, seeds and
+irregularity), iterative learning over repeated passes finds the command that the actuator
+would need with perfect knowledge of the episode (pcenv.controllers.oracle): once free, and once
+restricted to the span-periodic harmonics (the bound of any span-periodic feedforward). Writes a
+JSON (rows like the evaluation's, plus each pass's std) and a markdown table:
+
+    .venv/bin/python scripts/oracle_bound.py --location head --passes 15 \
+        --json docs/results/oracle-bound-head.json --markdown docs/results/oracle-bound-head.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+
+import numpy as np
+
+
+def _atomic_write(path: str, text: str) -> None:
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def main() -> None:
+    from tqdm import tqdm
+
+    from pcenv.controllers.identify import DEFAULT_FREQUENCIES_HZ, identify_response
+    from pcenv.controllers.oracle import oracle_feedforward
+    from pcenv.envs.factory import make_env
+    from pcenv.evaluation.protocol import DEFAULT_EPISODES, TEST_ENV_KWARGS, TEST_SEED, test_speeds
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--env", default="pcenv/Pantograph-v0")
+    ap.add_argument("--location", default="head", choices=("head", "frame"))
+    ap.add_argument("--passes", type=int, default=15)
+    ap.add_argument("--span-harmonics", type=int, default=10)
+    ap.add_argument("--episodes", type=int, default=DEFAULT_EPISODES)
+    ap.add_argument("--speeds", default=None, help="comma-separated km/h (default: the test speeds)")
+    ap.add_argument("--json", required=True)
+    ap.add_argument("--markdown", required=True)
+    a = ap.parse_args()
+    speeds = [float(v) for v in a.speeds.split(",")] if a.speeds else list(test_speeds(a.env))
+    kwargs = {**TEST_ENV_KWARGS, "actuator": {"location": a.location}}
+    env = make_env(a.env, kwargs)
+    rows = []
+    t0 = time.time()
+    bar = tqdm(total=len(speeds) * a.episodes, desc="oracle", unit="episode")
+    for v in speeds:
+        for k in range(a.episodes):
+            seed = TEST_SEED + k
+            freqs = np.asarray(DEFAULT_FREQUENCIES_HZ)
+            G = identify_response(env, v, freqs, seed=seed)  # the oracle knows this episode's plant
+            row = {"speed_kmh": v, "episode": k, "seed": seed}
+            for label, H in (("free", None), ("periodic", a.span_harmonics)):
+                r = oracle_feedforward(env, seed, v, passes=a.passes, response=(freqs, G), span_harmonics=H)
+                p0, best = r.history[0], r.best
+                row["passive_std_N"] = float(p0["std_N"][0])
+                row["passive_mean_N"] = float(p0["mean_N"][0])
+                row["passive_loss_pct"] = float(p0["loss_pct"][0])
+                row[f"{label}_std_N"] = float(best["std_N"][0])
+                row[f"{label}_mean_N"] = float(best["mean_N"][0])
+                row[f"{label}_loss_pct"] = float(best["loss_pct"][0])
+                row[f"{label}_actuator_rms_N"] = float(best["actuator_rms_N"][0])
+                row[f"{label}_best_pass"] = r.best_pass
+                row[f"{label}_std_by_pass_N"] = [float(h["std_N"][0]) for h in r.history]
+            rows.append(row)
+            bar.update()
+    bar.close()
+    out = {"env": a.env, "env_kwargs": kwargs, "passes": a.passes, "span_harmonics": a.span_harmonics,
+           "wall_s": round(time.time() - t0, 1), "rows": rows}
+    _atomic_write(a.json, json.dumps(out, indent=1) + "\n")
+    lines = [f"Open-loop bound on {a.env}, actuator at the {a.location} ({a.passes} passes per episode, "
+             f"{a.episodes} episodes per speed; std: mean over the episodes; reduction: of that mean against passive's, as `pcenv evaluate` gives it)", "",
+             "| speed km/h | passive std N | free command: std N (red. %) | span-periodic (H="
+             f"{a.span_harmonics}): std N (red. %) | free: actuator rms N | free: mean N (passive) | "
+             "free: loss % (passive) |", "|---|---|---|---|---|---|---|"]
+    red_free, red_per = [], []
+    for v in speeds:
+        rs = [r for r in rows if r["speed_kmh"] == v]
+        ps = np.mean([r["passive_std_N"] for r in rs])
+        fs = np.mean([r["free_std_N"] for r in rs])
+        pe = np.mean([r["periodic_std_N"] for r in rs])
+        rf, rp = 100 * (1 - fs / ps), 100 * (1 - pe / ps)  # as the protocol: of the episodes' mean std
+        red_free.append(rf)
+        red_per.append(rp)
+        lines.append(f"| {v:g} | {ps:.1f} | {fs:.1f} ({rf:+.1f}) | {pe:.1f} ({rp:+.1f}) | "
+                     f"{np.mean([r['free_actuator_rms_N'] for r in rs]):.1f} | "
+                     f"{np.mean([r['free_mean_N'] for r in rs]):.1f} ({np.mean([r['passive_mean_N'] for r in rs]):.1f}) | "
+                     f"{np.mean([r['free_loss_pct'] for r in rs]):.3f} ({np.mean([r['passive_loss_pct'] for r in rs]):.3f}) |")
+    lines.append(f"| mean over speeds | | ({np.mean(red_free):+.1f}) | ({np.mean(red_per):+.1f}) | | | |")
+    _atomic_write(a.markdown, "\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
