@@ -44,19 +44,26 @@ def _episode(env, seed: int, speed_kmh: float, command):
 
 
 def identify_response(env, speed_kmh: float, frequencies_hz=DEFAULT_FREQUENCIES_HZ, amplitude_N: float = 20.0,
-                      seed: int = 0, per_run: int = 4) -> np.ndarray:
+                      seed: int = 0, per_run: int = 4, base_actions=None) -> np.ndarray:
     """Complex gain (N of contact force per N of command) of each pantograph's own actuator at each
     frequency: an array (n_pantographs, n_frequencies). ``per_run`` frequencies share one episode
     (phases spread so their sum stays below ``per_run * amplitude_N``); every pantograph's actuator
     gets the same sines, each pantograph's force is fitted alone (cross-coupling between pantographs
-    is not separated)."""
+    is not separated). ``base_actions``: (n_steps, n_pantographs) actions the sines ride on (the
+    response about that operating point; the last row held), None: about the passive episode."""
     u = env.unwrapped
     freqs = np.asarray(frequencies_hz, dtype=float)
     if freqs.ndim != 1 or freqs.size == 0 or not np.all(freqs > 0):
         raise ValueError(f"frequencies_hz={frequencies_hz!r}: must be a non-empty list of frequencies > 0 Hz")
-    base = _episode(env, seed, speed_kmh, None)
-    x0, x1 = u.section_m
     n_p = u.n_pantographs
+    base_command = None
+    if base_actions is not None:
+        rows = np.asarray(base_actions, dtype=float)
+
+        def base_command(t):  # the row of the control step that starts at t
+            return rows[min(int(round(t / u.control_dt_s)), len(rows) - 1)]
+    base = _episode(env, seed, speed_kmh, base_command)
+    x0, x1 = u.section_m
     G = np.zeros((n_p, freqs.size), dtype=complex)
     scale = amplitude_N / u.actuator_params.max_force_N
     for g0 in range(0, freqs.size, per_run):
@@ -64,7 +71,8 @@ def identify_response(env, speed_kmh: float, frequencies_hz=DEFAULT_FREQUENCIES_
         phases = np.pi * np.arange(group.size) ** 2 / max(group.size, 1)  # Schroeder-like: low crest factor
 
         def command(t, group=group, phases=phases):
-            return np.full(n_p, scale * np.sin(2 * np.pi * group * t + phases).sum())
+            sines = np.full(n_p, scale * np.sin(2 * np.pi * group * t + phases).sum())
+            return sines if base_command is None else base_command(t) + sines
 
         rec = _episode(env, seed, speed_kmh, command)
         t = rec["t_s"]

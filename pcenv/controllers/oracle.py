@@ -1,20 +1,19 @@
 """What the actuator could do with perfect knowledge: the best open-loop command for one episode.
 
-No causal controller can beat the command that is optimised for the very episode it runs on,
-knowing the whole line, the irregularity and the plant in advance. This module finds such a
-command by iterative learning control (ILC) over identical repeated passes of one episode (the
-simulator is deterministic for a seed, so pass k + 1 meets exactly the disturbance pass k did):
+No causal controller does better than the command optimised for the very episode it runs on, with
+the whole line, the irregularity and the plant known in advance. This module approaches that
+command by iterative learning control (ILC) over identical repeated passes of the episode (the
+simulator is deterministic for a seed, so pass k + 1 meets exactly the disturbance of pass k):
 
-    u_{k+1} = clip(u_k - gain * IFFT[ conj(G) / (|G|^2 + eps) * FFT(e_k) ], +-max_force_N)
+    u_{k+1} = clip(u_k - step * IFFT[ conj(G) / (|G|^2 + eps) * FFT(e_k) ], +-max_force_N)
 
 ``e_k`` the 0-20 Hz contact-force error against the passive episode's mean over the evaluation
 section (so the mean force is kept), ``G(f)`` the identified response from command to contact
-force (:func:`pcenv.controllers.identify.identify_response`, which includes the hold, the
-actuator's delay and lag) and the update zero-phase, i.e. non-causal: it uses the error's future,
-which is what makes the result an upper bound on what any controller reaches with the same
-actuator and observation of nothing more. It is a bound in one direction only: the std it reaches
-is achievable, so a target below it is within the actuator's authority; ILC on a model G that is
-the line-averaged response is not proven to find the optimum, so the true optimum may be lower.
+force (:func:`pcenv.controllers.identify.identify_response`: it includes the hold and the
+actuator's delay and lag). The update is zero-phase, i.e. non-causal: it uses the error's future.
+What it reaches is achieved by a command within the actuator's limits, so a std target at or
+above it is within the actuator's authority; it is not proven optimal (G is a line-averaged
+model of the plant), so the best command may do better still.
 """
 
 from __future__ import annotations
@@ -22,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 
 @dataclass
 class OracleResult:
@@ -57,16 +57,30 @@ def _interp_response(G: np.ndarray, freqs_hz: np.ndarray, f: np.ndarray) -> np.n
     return np.stack([np.interp(f, freqs_hz, g.real) + 1j * np.interp(f, freqs_hz, g.imag) for g in G])
 
 
+def _inverse(G, freqs_hz, f, regularisation, band_hz) -> np.ndarray:
+    """The learning filter conj(G) / (|G|^2 + eps) on the FFT grid f, zero outside the band."""
+    Gf = _interp_response(G, freqs_hz, f)
+    inv = np.conj(Gf) / (np.abs(Gf) ** 2 + regularisation * float(np.max(np.abs(G) ** 2)))
+    inv[:, (f < band_hz[0]) | (f > band_hz[1])] = 0.0
+    return inv
+
+
 def oracle_feedforward(env, seed: int, speed_kmh: float, passes: int = 30, gain: float = 0.5,
                        regularisation: float = 0.02, band_hz: tuple = (0.0, 20.0), response=None,
-                       span_harmonics: int | None = None, progress=None) -> OracleResult:
+                       span_harmonics: int | None = None, reidentify: int = 0, progress=None) -> OracleResult:
     """Iterative learning of the open-loop command of episode ``reset(seed, speed_kmh)`` (see the
     module doc). ``response``: (frequencies_hz, G) to use instead of identifying it on ``env`` at
     this speed; ``regularisation``: eps as a share of the largest |G|^2 (keeps the inverse bounded
     where the actuator barely reaches the contact). The pass with the lowest mean std over the
-    pantographs is kept. ``span_harmonics``: H to keep the command span-periodic (after each
-    update it is projected onto harmonics 0..H of the span phase, fitted over the section), the
-    bound of every span-periodic feedforward; None: any command. Every pass is a full episode."""
+    pantographs is kept; a pass worse than the best so far sends the next update back to the best
+    command with half the step (backtracking: the line-averaged G is only a model of the plant, and
+    at the higher speeds a full step overshoots after a few passes). ``span_harmonics``: H to keep
+    the command span-periodic (after each update it is projected onto harmonics 0..H of the span
+    phase, fitted over the section), the bound of every span-periodic feedforward; None: any
+    command. ``reidentify``: how many times, at such a pass, the response is identified afresh about
+    the best command (the plant's operating point moves once the command lifts the contact: at
+    400 km/h passive loses contact 1.9 % of the time) before halving the step. Every pass is a full
+    episode, each identification seven."""
     from pcenv.controllers.identify import DEFAULT_FREQUENCIES_HZ, identify_response
     from pcenv.metrics.filters import zero_phase_filter
 
@@ -77,6 +91,8 @@ def oracle_feedforward(env, seed: int, speed_kmh: float, passes: int = 30, gain:
     if span_harmonics is not None and (isinstance(span_harmonics, bool) or not isinstance(span_harmonics, int)
                                        or span_harmonics < 0):
         raise ValueError(f"span_harmonics={span_harmonics!r}: must be None or an integer >= 0")
+    if isinstance(reidentify, bool) or not isinstance(reidentify, int) or reidentify < 0:
+        raise ValueError(f"reidentify={reidentify!r}: must be an integer >= 0")
     if not regularisation > 0.0:
         raise ValueError(f"regularisation={regularisation!r}: must be > 0")
     u = env.unwrapped
@@ -95,13 +111,11 @@ def oracle_feedforward(env, seed: int, speed_kmh: float, passes: int = 30, gain:
     F_ref = np.asarray(m["mean_N"], dtype=float)  # the passive mean: the error keeps it
     n_fft = 2 * n_steps
     f = np.fft.rfftfreq(n_fft, dtc)
-    Gf = _interp_response(G, freqs, f)
-    eps = regularisation * float(np.max(np.abs(G) ** 2))
-    inv = np.conj(Gf) / (np.abs(Gf) ** 2 + eps)
-    inv[:, (f < band_hz[0]) | (f > band_hz[1])] = 0.0
+    inv = _inverse(G, freqs, f, regularisation, band_hz)
+    refits = 0
     x0, x1 = u.section_m
     t_cmd = (np.arange(n_steps) + 0.5) * dtc  # the middle of each held step
-    best, best_std = 0, float(np.mean(m["std_N"]))
+    best, best_std, best_rec, step = 0, float(np.mean(m["std_N"])), rec, gain
     basis = None
     if span_harmonics is not None:  # per pantograph: (n_steps, 2H + 1) harmonics of its span phase
         span = u.scenario.catenary.span_length_m
@@ -120,7 +134,7 @@ def oracle_feedforward(env, seed: int, speed_kmh: float, passes: int = 30, gain:
             e = np.where((x >= x0) & (x <= x1), F - F_ref[p], 0.0)
             e_c = np.interp(t_cmd, t, e)
             du = np.fft.irfft(inv[p] * np.fft.rfft(e_c, n_fft), n_fft)[:n_steps]
-            c = cmd[:, p] - gain * du
+            c = cmd[:, p] - step * du
             if basis is not None:
                 B, inside = basis[p]
                 c = B @ np.linalg.lstsq(B[inside], c[inside], rcond=None)[0]
@@ -129,7 +143,16 @@ def oracle_feedforward(env, seed: int, speed_kmh: float, passes: int = 30, gain:
         history.append(m)
         s = float(np.mean(m["std_N"]))
         if s < best_std:
-            best, best_std, best_cmd = k, s, cmd.copy()
+            best, best_std, best_cmd, best_rec = k, s, cmd.copy(), rec
+        else:  # the update overshot where the model is off: back to the best command, and
+            cmd, rec = best_cmd.copy() if best > 0 else np.zeros_like(cmd), best_rec
+            if refits < reidentify and best > 0:  # the response identified about it, full step
+                refits += 1
+                G = identify_response(env, speed_kmh, freqs, seed=seed, base_actions=best_cmd / max_N)
+                inv = _inverse(G, freqs, f, regularisation, band_hz)
+                step = gain
+            else:  # or half the step
+                step = 0.5 * step
         if progress is not None:
             progress(k, m)
-    return OracleResult(history, best, best_cmd if best > 0 else np.zeros_like(cmd))
+    return OracleResult(history, best, best_cmd if best > 0 else np.zeros((n_steps, n_p)))

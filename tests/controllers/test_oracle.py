@@ -53,8 +53,18 @@ def test_the_span_periodic_bound_is_periodic_and_no_better_than_the_free_one(cas
 
 @pytest.mark.parametrize("kwargs, field", [({"passes": 0}, "passes"), ({"gain": 1.5}, "gain"),
                                            ({"regularisation": 0.0}, "regularisation"),
-                                           ({"span_harmonics": -1}, "span_harmonics")])
+                                           ({"span_harmonics": -1}, "span_harmonics"), ({"reidentify": -1}, "reidentify")])
 def test_bad_arguments_name_the_field(case, kwargs, field):
     env, G = case
     with pytest.raises(ValueError, match=field):
         oracle_feedforward(env, 3, SPEED, response=(FREQS, G), **kwargs)
+
+
+def test_the_response_about_a_zero_command_is_the_response_about_passive(case):
+    env, G = case
+    n = 100  # fewer rows than the episode has steps: the last is held
+    G0 = identify_response(env, SPEED, FREQS[:4], seed=3, base_actions=np.zeros((n, 1)))
+    np.testing.assert_array_equal(G0, G[:, :4])
+    # about a command that lifts the head by a constant 30 N the response moves, but stays close (a linear plant)
+    G1 = identify_response(env, SPEED, FREQS[:4], seed=3, base_actions=np.full((n, 1), 0.2))
+    assert not np.array_equal(G1, G0) and np.max(np.abs(G1 - G0) / np.abs(G0)) < 0.2
