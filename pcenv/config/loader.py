@@ -169,7 +169,7 @@ def lenient_float(value: Any, path: str = "") -> float:
         number = float(value)
     except (TypeError, ValueError):
         raise ConfigError(path, value, NOT_A_NUMBER) from None
-    if isinstance(value, bool) or not math.isfinite(number):
+    if isinstance(value, (bool, np.bool_)) or not math.isfinite(number):
         raise ConfigError(path, value, "must be a finite number")
     return number
 

@@ -114,7 +114,10 @@ def oracle_feedforward(env, seed: int, speed_kmh: float, passes: int = 30, gain:
     inv = _inverse(G, freqs, f, regularisation, band_hz)
     refits = 0
     x0, x1 = u.section_m
-    t_cmd = (np.arange(n_steps) + 0.5) * dtc  # the middle of each held step
+    # the middle of each held step (the response was fitted to commands sampled at the step's start,
+    # so the update leads by half a step: 7 degrees at 20 Hz with 2 ms steps, which slows the
+    # learning a little and does not move where it converges)
+    t_cmd = (np.arange(n_steps) + 0.5) * dtc
     best, best_std, best_rec, step = 0, float(np.mean(m["std_N"])), rec, gain
     basis = None
     if span_harmonics is not None:  # per pantograph: (n_steps, 2H + 1) harmonics of its span phase
@@ -123,7 +126,7 @@ def oracle_feedforward(env, seed: int, speed_kmh: float, passes: int = 30, gain:
         for p in range(n_p):
             x = np.interp(t_cmd, rec["t_s"], rec["position_m"][:, p])
             ph = 2 * np.pi * x / span
-            cols = [np.ones_like(ph)] + [f(h * ph) for h in range(1, span_harmonics + 1) for f in (np.cos, np.sin)]
+            cols = [np.ones_like(ph)] + [trig(h * ph) for h in range(1, span_harmonics + 1) for trig in (np.cos, np.sin)]
             basis.append((np.stack(cols, axis=1), (x >= x0) & (x <= x1)))
     for k in range(1, passes + 1):
         t = rec["t_s"]

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
 import pytest
 import yaml
 
@@ -1110,3 +1111,17 @@ def test_python_argument_fields_read_numpy_and_word_errors_as_arguments():
 def test_did_you_mean():
     assert did_you_mean("sped_kmh", ["speed_kmh", "n_spans"]) == "; did you mean 'speed_kmh'?"
     assert did_you_mean("zzz", ["speed_kmh"]) == ""
+
+
+@pytest.mark.parametrize("value", [True, np.True_, np.False_, float("nan"), np.float64("inf")])
+def test_a_lenient_number_refuses_booleans_of_either_kind_and_non_finite_values(value):
+    from pcenv.config.loader import lenient_float
+
+    with pytest.raises(ConfigError, match="must be a finite number"):
+        lenient_float(value, "speed_kmh")
+
+
+def test_a_lenient_number_reads_what_python_reads_as_a_number():
+    from pcenv.config.loader import lenient_float
+
+    assert [lenient_float(v) for v in (3, np.int32(4), np.float32(0.5), "2.5")] == [3.0, 4.0, 0.5, 2.5]

@@ -630,8 +630,8 @@ def write_record(r, t1, all_supports, iters, line, modes, cols, state, work, rec
 # _nrt=False: compiled without numba's runtime (NRT). The kernel allocates nothing (every buffer is
 # in Work, made by the stepper) and the caller holds every array for the whole call, so the
 # runtime's only work here would be reference counting: numba counts every array of a tuple it
-# assigns, i.e. each phase's structures, several hundred atomic updates per step (about 9 % of the
-# kernel's time on en50318 before; docs/benchmarks.md). Anything that allocates (a new array, a slice
+# assigns, i.e. each phase's structures, several hundred atomic updates per step (11.5 % of the
+# kernel's samples on en50318 with it; docs/benchmarks.md). Anything that allocates (a new array, a slice
 # assignment that broadcasts) fails to compile here: "NRT required but not enabled".
 @njit(cache=True, fastmath=FM, _nrt=False)
 def run_steps(n_steps, step0, dt, speed, hht, cfg, line, modes, pans, cols, state, work, rec, f_extra_p,

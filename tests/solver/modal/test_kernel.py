@@ -170,6 +170,8 @@ def test_the_kernel_is_compiled_without_reference_counting():
     Compiled without the runtime, the kernel must not allocate: the stepper's Work holds every buffer."""
     from pcenv.solver.modal import kernel
 
+    if not hasattr(kernel.run_steps, "targetoptions"):
+        pytest.skip("numba's JIT is disabled (NUMBA_DISABLE_JIT=1): run_steps is the plain function")
     assert kernel.run_steps.targetoptions.get("_nrt") is False
     src = open(kernel.__file__).read()
     body = src[src.index("def place_contacts("):src.index("# numba keys each cached function")]
