@@ -16,20 +16,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
-
-
-def _atomic_write(path: str, text: str) -> None:
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
 
 
 def main() -> None:
@@ -39,6 +29,7 @@ def main() -> None:
     from pcenv.controllers.oracle import oracle_feedforward
     from pcenv.envs.factory import make_env
     from pcenv.evaluation.protocol import DEFAULT_EPISODES, TEST_ENV_KWARGS, TEST_SEED, test_speeds
+    from pcenv.io import atomic_write_text
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--env", default="pcenv/Pantograph-v0")
@@ -91,7 +82,9 @@ def main() -> None:
     out = {"env": a.env, "env_kwargs": kwargs, "passes": a.passes, "span_harmonics": a.span_harmonics,
            **({"reidentify": a.reidentify} if a.reidentify else {}),
            "wall_s": round(time.time() - t0, 1), "rows": rows}
-    _atomic_write(a.json, json.dumps(out, indent=1) + "\n")
+    for path in (a.json, a.markdown):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(a.json, json.dumps(out, indent=1) + "\n")
     lines = [f"Open-loop bound on {a.env}, actuator at the {a.location} (limit "
              f"{env.unwrapped.actuator_params.max_force_N:g} N; {a.passes} passes per episode, "
              f"{a.episodes} episodes per speed; std: mean over the episodes; reduction: of that mean against passive's, as `pcenv evaluate` gives it)", "",
@@ -119,7 +112,7 @@ def main() -> None:
                          f"{np.mean([r['free_saturated_pct'] for r in rs]):.1f} |")
         lines.append(f"| mean over speeds | {f'{p} | ' if n_p > 1 else ''}| ({np.mean(red_free):+.1f}) | "
                      f"({np.mean(red_per):+.1f}) | | | | |")
-    _atomic_write(a.markdown, "\n".join(lines) + "\n")
+    atomic_write_text(a.markdown, "\n".join(lines) + "\n")
     print("\n".join(lines))
 
 

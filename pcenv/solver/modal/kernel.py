@@ -97,7 +97,8 @@ def update_row(src, phic, phid, k0, k1):
 def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
     """Collector positions at the end of the step and their contact vectors in the state at its
     start (geometry, modal projection); friction's known forces of the step. Returns an error code."""
-    # (every field is bound once, here: a field read inside a loop costs a reference count each time)
+    # (every field is bound once, here, as in each phase: reading fields inside the loops changed the
+    # compiled arithmetic in the last digit, docs/benchmarks.md)
     x_all, fex_m, fex_p, rows, normal, lat_c = work.x_all, work.fex_m, work.fex_p, work.rows, work.normal, work.lat_c
     ent_node, ent_type, ent_w, prow_all, n_ent, offs, phic = (work.ent_node, work.ent_type, work.ent_w,
                                                               work.prow_all, work.n_ent, work.offs, work.phic)
