@@ -35,7 +35,9 @@ RUN_KEYS = {
     "policy": "policy name of the algorithm (MlpPolicy)",
     "policy_kwargs": "mapping passed to the policy (net_arch, activation_fn by name, log_std_init, ...)",
     "n_envs": "environments stepped together (SubprocVecEnv when > 1)",
-    "vec_env": "auto (subproc when n_envs > 1), dummy or subproc",
+    "vec_env": "auto (subproc when n_envs > 1), dummy, subproc, or native (pcenv's vector environment: every "
+               "copy in one compiled call per step, agents/vec_env.py)",
+    "env_threads": "threads the native vector environment steps its copies on (vec_env: native; default 1)",
     "start_method": "start method of SubprocVecEnv workers: forkserver or spawn",
     "normalize": "VecNormalize: false, true, or {obs, reward, gamma, clip_obs, clip_reward, epsilon}",
     "env_kwargs": "arguments of gym.make for training",
@@ -59,7 +61,7 @@ FEATURES_EXTRACTORS = {"flatten": "stable_baselines3.common.torch_layers:Flatten
 NORMALIZE_DEFAULTS = {"obs": False, "reward": False, "gamma": None, "clip_obs": 10.0, "clip_reward": 10.0,
                       "epsilon": 1e-8}
 NOISE_TYPES = ("normal", "ornstein_uhlenbeck")
-VEC_ENVS = ("auto", "dummy", "subproc")
+VEC_ENVS = ("auto", "dummy", "subproc", "native")
 START_METHODS = ("forkserver", "spawn")
 DEFAULT_TORCH_THREADS = 1  # measured on the 2-core machine: docs/agents.md
 
@@ -438,6 +440,10 @@ def resolve_hyperparams(algo: str, env_id: str, hp: dict, file: str, override_ke
     out["vec_env"] = hp.get("vec_env", "auto")
     if out["vec_env"] not in VEC_ENVS:
         raise HyperparamError("vec_env", out["vec_env"], f"must be one of {list(VEC_ENVS)}", w("vec_env"))
+    if "env_threads" in hp or out["vec_env"] == "native":  # (only then: older configs resolve as before)
+        out["env_threads"] = _int("env_threads", hp.get("env_threads", 1), w("env_threads"), 1)
+        if out["vec_env"] != "native":
+            raise HyperparamError("env_threads", hp["env_threads"], "is read by vec_env: native only", w("env_threads"))
     out["start_method"] = hp.get("start_method", "forkserver")
     if out["start_method"] not in START_METHODS:
         raise HyperparamError("start_method", out["start_method"], f"must be one of {list(START_METHODS)}",

@@ -328,7 +328,7 @@ def _session(config, env_info, run_dir: Path, ckpt: Path | None, steps: int, log
     saver = _Saver(run_dir, config, env_info)
     norm = hp["normalize"]
     venv = make_vec_env(env_id, hp["env_kwargs"], hp["n_envs"], hp["vec_env"], hp["start_method"],
-                        residual=hp.get("residual"))
+                        residual=hp.get("residual"), env_threads=hp.get("env_threads", 1))
     stash = None
     try:
         cls = algo_class(algo)

@@ -199,6 +199,8 @@ def cmd_benchmark(args) -> int:
     from pcenv.benchmark import benchmark, format_table
     from pcenv.io import atomic_write_text
 
+    if args.batched:
+        return _benchmark_batched(args)
     report = benchmark(quick=args.quick, with_envs=not args.no_envs, with_spans=args.spans,
                        reference_sim_s=args.reference_sim_s,
                        progress=None if args.quiet else (lambda r: print(f"  done: {r.get('case')} "
@@ -206,6 +208,36 @@ def cmd_benchmark(args) -> int:
     print(format_table(report))
     if args.json:
         atomic_write_text(args.json, json.dumps(report, indent=2))
+    return 0
+
+
+def _benchmark_batched(args) -> int:
+    """``pcenv benchmark --batched``: the vector environments against copies and threads."""
+    from pcenv.benchmark import env_rates
+    from pcenv.envs.vector_benchmark import IDS, batched_rates, format_batched
+    from pcenv.io import atomic_write_text
+
+    lists = {}
+    for name, text in (("--sizes", args.sizes), ("--threads", args.threads)):
+        try:
+            lists[name] = [int(x) for x in text.split(",")]
+        except ValueError:
+            lists[name] = []
+        if not lists[name] or min(lists[name]) < 1:
+            raise ConfigError(name, text, "must be a comma-separated list of integers >= 1")
+    sizes, threads = lists["--sizes"], lists["--threads"]
+    single = {e["id"]: e["steps_per_s"] for e in env_rates(args.quick) if e["id"] in (args.env or IDS)}
+    ids = IDS if args.env is None else tuple(args.env)
+    bad = [i for i in ids if i not in IDS]
+    if bad:
+        raise ConfigError("--env", bad[0], f"must be one of {list(IDS)}")
+    rows = batched_rates(ids, sizes, threads, args.quick,
+                         progress=None if args.quiet else (lambda r: print(
+                             f"  done: {r['id']} N={r['n_envs']} threads={r['threads']}: "
+                             f"{r['env_steps_per_s']:,.0f} steps/s", flush=True)))
+    print(format_batched(rows, single))
+    if args.json:
+        atomic_write_text(args.json, json.dumps({"single_steps_per_s": single, "batched": rows}, indent=2))
     return 0
 
 
@@ -279,6 +311,12 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--spans", action="store_true", help="also the modal solver on 5, 10, 20 and 40 spans")
     sp.add_argument("--reference-sim-s", type=float, default=1.0,
                     help="simulated seconds timed for the (slow) reference solver (default 1)")
+    sp.add_argument("--batched", action="store_true",
+                    help="the native vector environments instead: steps per second against copies and threads, "
+                         "beside the kernel alone")
+    sp.add_argument("--sizes", default="1,4,16,64,256", help="copies per vector environment (--batched)")
+    sp.add_argument("--threads", default="1,2", help="threads to step them on (--batched)")
+    sp.add_argument("--env", action="append", help="an id to time (--batched; repeatable; default all three)")
     sp.add_argument("--quiet", action="store_true", help="no progress lines")
     sp.set_defaults(func=cmd_benchmark)
 

@@ -44,3 +44,31 @@ def test_format_table_lists_cases_speedups_and_envs():
     assert "20x faster" in text and "cold start 3.0 s" in text and "warm start 0.40 s" in text
     assert "pcenv/X-v0" in text and "123" in text
     assert "spans  40: failed (out of memory)" in text
+
+
+def test_batched_benchmark_rows_and_table(tmp_path, capsys):
+    """`pcenv benchmark --batched`'s rows: one per (copies, threads), threads above the copies
+    skipped, the env rate is copy-steps (N times the vector steps) and below the kernel's alone
+    plus noise, memory per copy as the environment reports it."""
+    from pcenv.cli import main
+    from pcenv.envs.vector_benchmark import format_batched
+
+    out = tmp_path / "b.json"
+    assert main(["benchmark", "--batched", "--quick", "--quiet", "--env", "pcenv/PantographLite-v0",
+                 "--sizes", "1,3", "--threads", "1,2", "--json", str(out)]) == 0
+    rep = json.loads(out.read_text())
+    rows = rep["batched"]
+    assert [(r["n_envs"], r["threads"]) for r in rows] == [(1, 1), (3, 1), (3, 2)]
+    for r in rows:
+        assert r["id"] == "pcenv/PantographLite-v0" and r["calls"] == 20
+        assert 0.05 < r["env_over_kernel"] < 1.5
+        assert r["env_over_kernel"] == pytest.approx(r["env_steps_per_s"] / r["kernel_steps_per_s"])
+        assert 1e5 < r["bytes_per_copy"] < 16e6
+    assert set(rep["single_steps_per_s"]) == {"pcenv/PantographLite-v0"}
+    table = format_batched(rows, rep["single_steps_per_s"])
+    assert table.count("\n") == len(rows) + 1 and "x |" in table
+    capsys.readouterr()
+    assert main(["benchmark", "--batched", "--sizes", "0,a"]) == 2
+    assert "--sizes = '0,a': must be a comma-separated list of integers >= 1" in capsys.readouterr().err
+    assert main(["benchmark", "--batched", "--env", "pcenv/Nope-v0"]) == 2
+    assert "--env = 'pcenv/Nope-v0': must be one of" in capsys.readouterr().err

@@ -7,10 +7,12 @@
 # Why these values:
 # - gamma 0.99 (horizon ~100 control steps of 2 ms = 0.2 s, one or two pantograph periods; see
 #   sac.yml), gae_lambda 0.95, clip_range 0.2, n_epochs 10: the PPO defaults of SB3 and the zoo.
-# - n_envs 1, n_steps 4096: a rollout of ~2 episodes (~1,900 steps each at 350 km/h); batch_size 256
-#   -> 16 minibatches per epoch. The simulator is most of PPO's cost (learner ~10 %), yet on the shared
-#   2-core machine two SubprocVecEnv workers collected slower than one environment in the main process
-#   (docs/agents.md); with cores to spare, --set n_envs=2 --set n_steps=2048 keeps the rollout size.
+# - n_envs 16 on pcenv's native vector environment (vec_env: native: the 16 copies stepped in one
+#   compiled call), n_steps 256: a rollout of 4,096 steps (~2 episodes' worth, ~1,900 steps each at
+#   350 km/h) as with one environment and n_steps 4096; batch_size 256 -> 16 minibatches per epoch.
+#   The simulator was most of PPO's cost (learner ~10 % on one environment); 16 native copies collect
+#   6.2 times faster (docs/benchmarks.md, "Batched environments"). --set vec_env=dummy --set n_envs=1
+#   --set n_steps=4096 gives the one-environment set-up of before.
 # - torch_threads 1 (the default of agents/config.py): 2 threads made the learner 15-30 times slower
 #   on 2 busy cores (OpenMP threads spin against the simulator).
 # - policy: separate pi/vf networks [128, 128] with tanh (PPO's usual choice), log_std_init -1
@@ -26,7 +28,8 @@ pcenv/Pantograph-v0:
     net_arch: {pi: [128, 128], vf: [128, 128]}
     activation_fn: tanh
     log_std_init: -1.0
-  n_envs: 1
+  n_envs: 16
+  vec_env: native
   normalize: {obs: true, reward: true, gamma: 0.99, clip_obs: 10.0}
   env_kwargs: &pantograph_train
     speed_kmh: [250.0, 400.0]
@@ -43,7 +46,7 @@ pcenv/Pantograph-v0:
   n_eval_episodes: 2
   save_freq: 50000
   learning_rate: 3.0e-4
-  n_steps: 4096
+  n_steps: 256
   batch_size: 256
   n_epochs: 10
   gamma: 0.99
@@ -61,7 +64,8 @@ pcenv/DoublePantograph-v0:
     net_arch: {pi: [128, 128], vf: [128, 128]}
     activation_fn: tanh
     log_std_init: -1.0
-  n_envs: 1
+  n_envs: 16
+  vec_env: native
   normalize: {obs: true, reward: true, gamma: 0.99, clip_obs: 10.0}
   env_kwargs: *pantograph_train
   eval_env_kwargs: *pantograph_eval
@@ -69,7 +73,7 @@ pcenv/DoublePantograph-v0:
   n_eval_episodes: 2
   save_freq: 50000
   learning_rate: 3.0e-4
-  n_steps: 4096
+  n_steps: 256
   batch_size: 256
   n_epochs: 10
   gamma: 0.99
@@ -87,7 +91,8 @@ pcenv/PantographLite-v0:
     net_arch: {pi: [128, 128], vf: [128, 128]}
     activation_fn: tanh
     log_std_init: -1.0
-  n_envs: 1
+  n_envs: 16
+  vec_env: native
   normalize: {obs: true, reward: true, gamma: 0.99, clip_obs: 10.0}
   env_kwargs:
     speed_kmh: [200.0, 320.0]
@@ -100,7 +105,7 @@ pcenv/PantographLite-v0:
   n_eval_episodes: 2
   save_freq: 50000
   learning_rate: 3.0e-4
-  n_steps: 4096
+  n_steps: 256
   batch_size: 256
   n_epochs: 10
   gamma: 0.99

@@ -15,7 +15,9 @@ as long as the phase of G is right to within 90 degrees (the classical AFC / rep
 stability condition). Harmonics above ``max_hz`` or where |G| is below ``min_gain`` are left
 alone (the frame-mounted actuator barely reaches the head above about 14 Hz), and so are those
 beyond the highest identified frequency. The amplitudes
-start at zero every episode and learn within it: nothing carries over between episodes.
+start at zero every episode and learn within it: nothing carries over between episodes. With
+``adapt_s`` they learn only during the first ``adapt_s`` seconds of an episode and are held after
+(a fixed command for a learned policy to sit on).
 """
 
 from __future__ import annotations
@@ -47,6 +49,7 @@ class RepetitiveParams:
     min_gain: float = 0.05
     kp: float = 0.0  # optional proportional feedback on the low-passed error (N/N)
     cutoff_hz: float = 20.0
+    adapt_s: float | None = None  # adapt only in the episode's first adapt_s seconds (None: always)
     response_hz: tuple = ()
     response_re: tuple = ()
     response_im: tuple = ()
@@ -62,6 +65,8 @@ class RepetitiveParams:
         _positive("repetitive.min_gain", self.min_gain, "must be a gain >= 0")
         _positive("repetitive.kp", self.kp, "must be a finite gain >= 0")
         _positive("repetitive.cutoff_hz", self.cutoff_hz, "must be a cutoff > 0 Hz", zero_ok=False)
+        if self.adapt_s is not None:
+            _positive("repetitive.adapt_s", self.adapt_s, "must be None (adapt always) or a time >= 0 s")
         f, re, im = (_floats(f"repetitive.{k}", getattr(self, k)) for k in ("response_hz", "response_re", "response_im"))
         if f.ndim != 1 or f.size < 2 or np.any(np.diff(f) <= 0):
             raise ValueError(f"repetitive.response_hz={list(self.response_hz)!r}: must be at least two increasing "
@@ -97,6 +102,7 @@ class RepetitiveController(Controller):
         n = self.layout.n_pantographs
         self._A = np.zeros((batch, n, self._h.size), dtype=complex)
         self._flt = np.zeros((batch, n))
+        self._steps = np.zeros(batch, dtype=np.int64)  # control steps of each row's episode
 
     def _gain_inverse(self, f_hz: np.ndarray, p: int) -> np.ndarray:
         """conj(G)/(|G|^2 + eps) at the frequencies (..., H+1), zero where a harmonic is skipped."""
@@ -115,14 +121,18 @@ class RepetitiveController(Controller):
         if fresh.any():
             self._A[fresh] = 0.0
             self._flt[fresh] = f_est[fresh]
+            self._steps[fresh] = 0
         v = lay.speed_kmh(obs) / 3.6
         phi = lay.span_phase(obs)
         e = f_est - lay.target_N(lay.speed_kmh(obs))
         basis = np.exp(1j * phi[..., None] * self._h)  # (B, n_p, H+1)
         f_h = (v / lay.span_length_m)[..., None] * self._h
+        learning = None if p.adapt_s is None else self._steps * lay.control_dt_s < p.adapt_s
+        self._steps += 1
         for q in range(lay.n_pantographs):
             ginv = self._gain_inverse(f_h[:, q], q)
-            self._A[:, q] = (1.0 - p.leak) * self._A[:, q] - p.mu * e[:, q, None] * np.conj(basis[:, q]) * ginv
+            new = (1.0 - p.leak) * self._A[:, q] - p.mu * e[:, q, None] * np.conj(basis[:, q]) * ginv
+            self._A[:, q] = new if learning is None else np.where(learning[:, None], new, self._A[:, q])
         u = (self._A * basis).real.sum(axis=2)
         if p.kp:
             g = 1.0 - np.exp(-2.0 * np.pi * p.cutoff_hz * lay.control_dt_s)

@@ -60,8 +60,7 @@ class Episode:
 
     def positions_m(self, t_s: np.ndarray, start_m: float, offsets_m) -> list[np.ndarray]:
         """Each pantograph's position along the line at the times ``t_s``."""
-        v = self.entry.system.speed_m_s
-        return [start_m - off + v * t_s for off in offsets_m]
+        return positions_m(self.entry.system.speed_m_s, t_s, start_m, offsets_m)
 
     def record(self, start_m: float, offsets_m, n_collectors: int) -> dict:
         """Copies of the solver-rate record (``env.episode_record()``)."""
@@ -75,13 +74,26 @@ class Episode:
         """EN 50367 statistics of each pantograph's total contact force over the section, and the
         actuator's RMS force there: {metric: (n_pantographs,) array}."""
         n = self.n_rec
-        t = self.rec_t[:n]
-        out = {k: np.zeros(len(offsets_m)) for k in METRICS}
-        x0, x1 = section_m
-        for p, x in enumerate(self.positions_m(t, start_m, offsets_m)):
-            stats = force_statistics(t, self.rec_F[:n, p], x, section_m, band_hz)
-            for key, value in stats.to_dict().items():
-                out[key][p] = value
-            inside = (x >= x0) & (x <= x1)
-            out["actuator_rms_N"][p] = float(np.sqrt(np.mean(self.rec_act[:n, p][inside] ** 2)))
-        return out
+        return episode_metrics(self.rec_t[:n], self.rec_F[:n], self.rec_act[:n], self.entry.system.speed_m_s,
+                               start_m, offsets_m, section_m, band_hz)
+
+
+def positions_m(speed_m_s: float, t_s, start_m: float, offsets_m) -> list:
+    """Each pantograph's position along the line at the times ``t_s`` (the one formula)."""
+    return [start_m - off + speed_m_s * t_s for off in offsets_m]
+
+
+def episode_metrics(t_s: np.ndarray, pantograph_force_N: np.ndarray, actuator_force_N: np.ndarray,
+                    speed_m_s: float, start_m: float, offsets_m, section_m, band_hz) -> dict:
+    """EN 50367 statistics of each pantograph's total contact force (``pantograph_force_N``: (n,
+    n_pantographs) at the times ``t_s``) over the section, and the actuator's RMS force there:
+    {metric: (n_pantographs,) array}."""
+    out = {k: np.zeros(len(offsets_m)) for k in METRICS}
+    x0, x1 = section_m
+    for p, x in enumerate(positions_m(speed_m_s, t_s, start_m, offsets_m)):
+        stats = force_statistics(t_s, pantograph_force_N[:, p], x, section_m, band_hz)
+        for key, value in stats.to_dict().items():
+            out[key][p] = value
+        inside = (x >= x0) & (x <= x1)
+        out["actuator_rms_N"][p] = float(np.sqrt(np.mean(actuator_force_N[:, p][inside] ** 2)))
+    return out

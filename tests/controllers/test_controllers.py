@@ -211,3 +211,29 @@ def test_repetitive_bad_numbers_name_the_field(env):
         make_controller("repetitive", env, {"leak": "x", **FLAT}, tuned=False)
     with pytest.raises(ValueError, match="repetitive.response_re="):
         make_controller("repetitive", env, {**FLAT, "response_re": ("a", "b")}, tuned=False)
+
+
+def test_repetitive_adapt_s_holds_the_learned_command_after_that_time(env):
+    """With adapt_s the amplitudes learn as without it up to that time, then stay fixed: the
+    command repeats span after span (unit-gain plant, span-periodic disturbance)."""
+    lay = ObsLayout.from_env(env)
+    steps_per_span, dt = 200, lay.control_dt_s
+    free = RepetitiveController(lay, mu=0.01, harmonics=4, min_gain=0.0, **FLAT)
+    held = RepetitiveController(lay, mu=0.01, harmonics=4, min_gain=0.0, adapt_s=2 * steps_per_span * dt, **FLAT)
+    target = 0.00097 * 350.0 ** 2 + 70.0
+    u = {"free": 0.0, "held": 0.0}
+    cmds = {"free": [], "held": []}
+    for k in range(4 * steps_per_span):
+        phi = 2 * math.pi * k / steps_per_span
+        for name, ctl in (("free", free), ("held", held)):
+            e = 40.0 * math.cos(2 * phi + 0.3) + u[name]
+            a, _ = ctl.predict(_obs(lay, force_N=target + e, speed=350.0, phase=phi))
+            u[name] = float(a[0]) * lay.max_force_N
+            cmds[name].append(u[name])
+    f, h = np.array(cmds["free"]), np.array(cmds["held"])
+    n = 2 * steps_per_span
+    np.testing.assert_array_equal(f[:n], h[:n])  # the same while both adapt
+    assert np.abs(h[-steps_per_span:] - h[-2 * steps_per_span:-steps_per_span]).max() < 1e-9
+    assert np.abs(f[-steps_per_span:] - f[-2 * steps_per_span:-steps_per_span]).max() > 1e-6  # free still learns
+    with pytest.raises(ValueError, match="adapt_s"):
+        RepetitiveController(lay, adapt_s=-1.0, **FLAT)
