@@ -98,12 +98,16 @@ class NativeVecEnv(VecEnv):
                 base_final = shadow.base_action(last)
             self._base = self.composer.base_action(obs, episode_start=dones)
             obs = self.composer.augment(obs, self._base)
+        if any(key in info for key in self.info_keys):  # the entries of copies that go on
+            for b in np.flatnonzero(~dones).tolist():
+                infos[b] = self._one(info, b)
         for b in np.flatnonzero(dones).tolist():
+            self.reset_infos[b] = self._one(info, b)  # (the top level: the new episode's reset info)
             one = self._one(final_info, b)
             one["terminal_observation"] = (final_obs[b] if self.composer is None
                                            else self.composer.augment(final_obs[b], base_final[b]))
             one["TimeLimit.truncated"] = bool(trunc[b] and not term[b])
-            one["episode"] = {"r": float(self._ret[b]), "l": int(self._len[b]),
+            one["episode"] = {"r": round(float(self._ret[b]), 6), "l": int(self._len[b]),
                               "t": round(time.time() - self._t0, 6)}
             infos[b] = one
             self._ret[b] = 0.0

@@ -129,12 +129,15 @@ class NoiseStreams:
 
     def stop(self, b: int) -> None:
         """Copy b's episode ended (perhaps early): its generator as if it had drawn step by step."""
-        if self.n_noisy and self._start[b] is not None and self._pos[b] < self._len[b]:
-            rng = self._rng[b]
+        rng = self._rng[b]
+        if rng is None or not self.n_noisy:
+            return
+        if self._start[b] is not None and self._pos[b] < self._len[b]:
             rng.bit_generator.state = self._start[b]
             rng.standard_normal((int(self._used[b]), self.n_noisy))
-        self._start[b] = None
-        self._len[b] = self._pos[b] = 0
+        # (should the episode go on, e.g. after a refused reset, its draws continue from here)
+        self._start[b] = rng.bit_generator.state
+        self._len[b] = self._pos[b] = self._used[b] = 0
 
 
 class BatchSensing:

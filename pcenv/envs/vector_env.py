@@ -52,6 +52,15 @@ def _mode(value) -> AutoresetMode:
     raise ArgumentError("autoreset_mode", value, f"must be an AutoresetMode or one of {list(AUTORESET_MODES)}")
 
 
+def _unmask(infos: dict, b: int) -> None:
+    """Clear copy b's masks in a vector info (nested dicts too)."""
+    for key, value in infos.items():
+        if key.startswith("_"):
+            value[b] = False
+        elif isinstance(value, dict):
+            _unmask(value, b)
+
+
 class PantographVectorEnv(gym.vector.VectorEnv):
     """``num_envs`` copies of ``pcenv/Pantograph-v0`` (made with ``**kwargs``), stepped together.
 
@@ -76,16 +85,21 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
         self.num_envs, self.threads = int(num_envs), int(threads)
         self.env = env = self.ENV_CLASS(**kwargs)  # the configuration, its checks and the episodes' set-up
-        if env.stepper_factory is not None or env.scenario.solver.kind != "modal":
+        if env.stepper_factory is not None:
             raise ArgumentError("stepper_factory", env.stepper_factory,
-                                "must be None with solver.kind 'modal': the vector environment steps the modal "
-                                "solver's compiled kernel")
+                                "must be None (the modal solver): the vector environment steps the modal solver's "
+                                "compiled kernel")
+        if env.scenario.solver.kind != "modal":
+            raise ArgumentError("solver.kind", env.scenario.solver.kind,
+                                "must be 'modal' (it was set by overrides or by stepper_factory=reference_stepper): "
+                                "the vector environment steps the modal solver's compiled kernel")
         lo, hi = env.tension_scale_range
         if hi > lo and env.tension_scale_levels is None:
             raise ArgumentError("tension_scale", kwargs.get("tension_scale"),
                                 "a range needs tension_scale_levels: each tension is another catenary (another "
                                 "modal model), and the vector environment steps one batch per level")
         self._levels = (np.linspace(lo, hi, env.tension_scale_levels) if hi > lo else np.array([lo])).tolist()
+        env.max_cached_systems = max(env.max_cached_systems, len(self._levels))  # (a reset rebuilds none)
         self.single_observation_space = env.observation_space
         self.single_action_space = env.action_space
         self.observation_space = batch_space(env.observation_space, self.num_envs)
@@ -176,6 +190,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             seeds = [None if s is None else int(s) for s in seed]
         else:
             raise ArgumentError("seed", _short(seed), f"must be None, an int or a list of {B} ints (or None)")
+        opts = self._checked_options(opts)  # (before any copy is touched)
         if seed is not None:
             super().reset(seed=seeds[0])
         rows = np.flatnonzero(mask)
@@ -190,8 +205,18 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         self._last_obs = obs.copy()
         return obs, infos
 
-    def _reset_copy(self, b: int, seed, options: dict):
-        """Reset copy b with the single environment's own code (its generator, its options)."""
+    def _checked_options(self, options: dict) -> dict:
+        """The single environment's reset options, checked, and a tension among the levels."""
+        opts = self.env._check_options(options or None)
+        if "tension_scale" in opts and opts["tension_scale"] not in self._levels:
+            raise ArgumentError("options['tension_scale']", opts["tension_scale"],
+                                f"must equal one of the environment's tension levels exactly "
+                                f"({', '.join(repr(x) for x in self._levels)}): another tension is another "
+                                "catenary, which the vector environment has no batch for")
+        return opts
+
+    def _reset_copy(self, b: int, seed, opts: dict):
+        """Reset copy b with the single environment's own code (its generator, its checked options)."""
         env = self.env
         if self._set_up:  # an episode in progress: its generator as if it had drawn step by step
             self._noise.stop(b)
@@ -199,11 +224,6 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             self._rngs[b], _ = gym.utils.seeding.np_random(seed)
         env._np_random = self._rngs[b]
         env._ep = None
-        opts = env._check_options(options)
-        if "tension_scale" in opts and opts["tension_scale"] not in self._levels:
-            raise ArgumentError("options['tension_scale']", opts["tension_scale"],
-                                f"must be one of the environment's tension levels {self._levels}: another tension "
-                                "is another catenary, which the vector environment has no batch for")
         o, info = env._begin(opts)
         ep = env._ep
         if not isinstance(ep.entry.stepper, ModalStepper):  # pragma: no cover - refused in __init__
@@ -283,6 +303,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
             for b in np.flatnonzero(done).tolist():
                 final_info = self._copy_info(infos, b)
+                _unmask(infos, b)  # (the top level: the reset's info alone, as SyncVectorEnv's)
                 o, info = self._reset_copy(b, None, {})
                 info["final_obs"], info["final_info"] = obs[b].copy(), final_info
                 obs[b] = o

@@ -14,11 +14,14 @@ from tests.agents.conftest import ENV_ID, PPO  # noqa: E402
 KW = {"start_m": 40.0, "section_m": [50.0, 60.0], "control_dt_s": 0.005}
 
 
-def _lockstep(residual=None, n=3, steps=200, seed=4):
+def _lockstep(residual=None, n=3, steps=200, seed=4, info_keys=None):
     """Step NativeVecEnv and DummyVecEnv side by side with the same seeds and actions."""
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    native = make_vec_env(ENV_ID, KW, n, "native", residual=residual)
+    from agents.vec_env import NativeVecEnv
+
+    native = (make_vec_env(ENV_ID, KW, n, "native", residual=residual) if info_keys is None
+              else NativeVecEnv(ENV_ID, n, KW, info_keys=info_keys, residual=residual))
     dummy = DummyVecEnv([lambda: make_env(ENV_ID, KW, residual=residual) for _ in range(n)])
     for v in (native, dummy):
         v.seed(seed)
@@ -33,11 +36,17 @@ def _lockstep(residual=None, n=3, steps=200, seed=4):
         np.testing.assert_array_equal(o1, o2)
         np.testing.assert_array_equal(r1, r2)
         np.testing.assert_array_equal(d1, d2)
+        for b in range(n):
+            for key in info_keys or ():
+                if key in i2[b]:
+                    assert i1[b][key] == i2[b][key], key
         for b in np.flatnonzero(d1):
+            if info_keys:
+                assert native.reset_infos[b]["n_steps"] == dummy.reset_infos[b]["n_steps"]
             ends += 1
             np.testing.assert_array_equal(i1[b]["terminal_observation"], i2[b]["terminal_observation"])
             assert i1[b]["TimeLimit.truncated"] == i2[b]["TimeLimit.truncated"]
-            assert i1[b]["episode"]["r"] == pytest.approx(i2[b]["episode"]["r"], rel=1e-6)
+            assert i1[b]["episode"]["r"] == i2[b]["episode"]["r"]  # (Monitor's sum, rounded to 6 decimals)
             assert i1[b]["episode"]["l"] == i2[b]["episode"]["l"]
             for key, value in i2[b]["episode_metrics"].items():
                 np.testing.assert_array_equal(i1[b]["episode_metrics"][key], value)
@@ -48,6 +57,10 @@ def _lockstep(residual=None, n=3, steps=200, seed=4):
 
 def test_native_vec_env_steps_as_a_dummy_vec_env_of_monitored_envs():
     assert _lockstep() >= 3  # every copy ended an episode at least once (58 steps each)
+
+
+def test_info_keys_come_at_every_step_and_reset_infos_follow_the_autoresets():
+    assert _lockstep(n=2, steps=130, info_keys=("reward_force", "n_steps", "episode_metrics")) >= 2
 
 
 def test_native_vec_env_composes_a_residual_policy_as_the_wrappers_do():

@@ -103,6 +103,12 @@ def test_privileged_observation_filters_noise_and_a_rate_limit():
             actuator=dict(rate_limit_N_s=20000.0, delay_s=0.003), **SHORT["pcenv/Pantograph-v0"])
 
 
+def test_episodes_with_and_without_a_running_surface_profile():
+    """Some draws give no bump (no profile at all), others one: the batch holds any episode's table."""
+    compare("pcenv/PantographLite-v0", 4, seed=0, surface_irregularity=dict(n_bumps=[0, 1], bump_height_m=0.005),
+            **SHORT["pcenv/PantographLite-v0"])
+
+
 def test_many_substeps_differ_only_in_the_mean_force_by_rounding():
     """With 10 solver steps per control step numpy's vectorised sum of the single environment's
     record depends on where the slice lies in memory: the mean force in info may differ in the
@@ -176,6 +182,9 @@ def test_same_step_autoreset_gives_the_final_observation_and_info():
     np.testing.assert_array_equal(rew, rew_r)
     b = int(np.flatnonzero(term | trunc)[0])
     np.testing.assert_array_equal(info["final_obs"][b], obs_r[b])
+    # the top level holds the new episode's reset info alone, as SyncVectorEnv's
+    assert info["_n_steps"][b] and info["t_s"][b] == 0.0
+    assert not info["_command_force_N"][b] and not info.get("_episode_metrics", np.zeros(2, bool))[b]
     assert info["final_info"]["_episode_metrics"][b]
     assert info["final_info"]["episode_metrics"]["std_N"][b] == info_r["episode_metrics"]["std_N"][b]
     obs_next, *_ = ref.step(a)  # the reference resets on the next step
@@ -229,13 +238,16 @@ def test_bad_input_is_refused_naming_the_copy_and_the_field():
             make_vec_raw("pcenv/PantographLite-v0", kw, args)
     from pcenv.envs.stepper import reference_stepper
 
-    with pytest.raises(ValueError, match="modal"):
+    with pytest.raises(ValueError, match=r"solver.kind='reference': must be 'modal'"):
         make_vec_raw("pcenv/PantographLite-v0", kw, dict(num_envs=2, overrides=["solver.kind=reference"]))
-    with pytest.raises(ValueError, match="stepper_factory"):
+    with pytest.raises(ValueError, match=r"solver.kind='reference'.*stepper_factory=reference_stepper"):
         make_vec_raw("pcenv/PantographLite-v0", kw, dict(num_envs=2, stepper_factory=reference_stepper))
     levels = make_vec("pcenv/PantographLite-v0", 2, tension_scale=[0.95, 1.05], tension_scale_levels=3, **kw)
-    with pytest.raises(ValueError, match=r"options\['tension_scale'\].*tension levels"):
-        levels.reset(options={"tension_scale": 0.97})
+    levels.reset(seed=1)
+    state = levels.unwrapped._rngs[0].bit_generator.state
+    with pytest.raises(ValueError, match=r"options\['tension_scale'\].*tension levels exactly \(0.95, 1.0, 1.05\)"):
+        levels.reset(seed=5, options={"tension_scale": 0.97})
+    assert levels.unwrapped._rngs[0].bit_generator.state == state  # a refused reset touches nothing
     levels.close()
 
 

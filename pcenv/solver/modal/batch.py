@@ -177,7 +177,10 @@ class ModalBatch:
         self.states = _stack(st._st, self.n)
         self.works = _stack(st._wk, self.n)
         npan, nc = st._no_extra.size, st._st.lam_c.size
-        n_grid = st._cat.profile_m.size
+        # room for the running-surface table of any episode (the stepper's grid over the whole line)
+        x = st.system.catenary.geo.x_m
+        dx = st._cat.profile_dx_m
+        n_grid = max(st._cat.profile_m.size, np.arange(x[0], x[-1] + dx, dx).size)
         self.copies = Copies(np.zeros(self.n), np.zeros(self.n, dtype=np.int64), np.zeros((self.n, n_grid)),
                              np.zeros(self.n, dtype=np.int64), np.zeros((self.n, npan)), np.zeros((self.n, nc)))
         self.out = _outputs(self.n, self.n_sub, nc, npan) if out is None else out
