@@ -12,6 +12,7 @@ POLICIES = Path(__file__).resolve().parents[2] / "agents" / "policies"
 SHIPPED = POLICIES / "pantograph-v0-head-residual-sac" / "seed0" / "final_model.zip"
 PLAIN_SAC = POLICIES / "pantograph-v0-head-sac-seed0" / "final_model.zip"
 DOUBLE = POLICIES / "doublepantograph-v0-head-residual-sac" / "seed0" / "final_model.zip"
+PPO = POLICIES / "pantograph-v0-head-residual-ppo" / "seed0" / "final_model.zip"
 
 
 def _rows(res, name):
@@ -47,3 +48,16 @@ def test_shipped_double_pantograph_policy_cuts_both_pantographs_std_by_a_fifth_a
         assert row["std_reduction_pct"] >= 20.0, row
         assert row["loss_pct"] <= passive["loss_pct"]
         assert abs(row["mean_N"] / passive["mean_N"] - 1.0) <= 0.05, (row["mean_N"], passive["mean_N"])
+
+
+def test_shipped_ppo_policy_beats_its_controller_at_350_kmh():
+    """The residual PPO policy (trained on 16 copies of the native vector environment): at least
+    20 % below passive's std and below the feedforward's alone on the same two held-out episodes,
+    the mean force within 5 % of passive's."""
+    res = evaluate(None, [str(PPO), "repetitive"], speeds_kmh=(350.0,), episodes=2, progress=False)
+    assert res["env"] == "pcenv/Pantograph-v0" and res["env_kwargs"]["actuator"]["location"] == "head"
+    row, passive, ctl = _rows(res, str(PPO)), _rows(res, "passive"), _rows(res, "repetitive")
+    assert row["std_reduction_pct"] >= 20.0, row
+    assert row["std_N"] < ctl["std_N"], (row, ctl)
+    assert row["loss_pct"] <= passive["loss_pct"]
+    assert abs(row["mean_N"] / passive["mean_N"] - 1.0) <= 0.05, (row["mean_N"], passive["mean_N"])
