@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from pcenv.envs.batch_jit import actuate
 from pcenv.envs.observation import SENSOR_GROUPS, scale_and_clip
 from pcenv.envs.reward import REWARD_TERMS, SIGMA_SHARE
 
@@ -39,8 +40,6 @@ class BatchActuator:
         """``n_sub`` solver steps with the commands (n_copies, n) held; the applied force after
         each: (n_copies, n_sub, n). ``fx`` (n_copies, n_sub, pantograph DOFs) gets the forces on
         the DOFs ``idx[i, :n_idx[i]]`` of actuator i (directions ``w``), zeros first."""
-        from pcenv.envs.batch_jit import actuate
-
         out = np.empty((command_N.shape[0], n_sub, self.n))
         limited = self._max_step != math.inf
         self._head = actuate(np.ascontiguousarray(command_N, dtype=float), self.force_N, self._line, self._head,
@@ -77,11 +76,6 @@ def total_reward_batch(terms: dict) -> np.ndarray:
     for name in REWARD_TERMS:
         total = total + terms[name]
     return total
-
-
-def _positions(sensing, speed_m_s: np.ndarray, t_s: np.ndarray) -> np.ndarray:
-    """(copies, pantographs): start - offset + v t, in the single environment's order of operations."""
-    return np.stack([sensing.start_m - off + speed_m_s * t_s for off in sensing.offsets_m], axis=1)
 
 
 class NoiseStreams:
@@ -189,13 +183,14 @@ class BatchSensing:
             raw[:, dst] = np.asarray(signals[source], dtype=float).reshape(n, -1)[:, src]
         return scale_and_clip(raw, s.scale, s.low, s.high)
 
-    def span_phase(self, speed_m_s: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """sin and cos of each pantograph's span phase (B, n_p), as :meth:`Sensing.signals`."""
+    def span_phase(self, position_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """sin and cos of each pantograph's span phase (B, n_p) at its position (B, n_p; from
+        :func:`pcenv.envs.episode.positions_m`), as :meth:`Sensing.signals`: math.sin and math.cos
+        element by element, as the single environment's."""
         s = self.s
         two_pi = 2.0 * math.pi
-        n = len(t_s)
-        # (x - x0) per pantograph, copy by copy; math.sin and math.cos as the single environment's
-        ph = (two_pi * np.remainder(_positions(s, speed_m_s, t_s), s.span_m) / s.span_m).ravel().tolist()
+        n = len(position_m)
+        ph = (two_pi * np.remainder(position_m, s.span_m) / s.span_m).ravel().tolist()
         sin = np.fromiter(map(math.sin, ph), float, len(ph)).reshape(n, -1)
         cos = np.fromiter(map(math.cos, ph), float, len(ph)).reshape(n, -1)
         return sin, cos

@@ -128,6 +128,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         self._reward_zi = None
         self._rec_len = 0
         self._irregularity: list = [None] * B
+        self._last_obs = np.zeros((B,) + self.single_observation_space.shape, dtype=np.float32)
 
     # ------------------------------------------------------------------ set-up
     def _setup(self, entry) -> None:
@@ -201,7 +202,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             obs[b] = o
             infos = self._add_reset_info(infos, info, b)
         if not mask.all():
-            obs[~mask] = self._last_obs[~mask] if hasattr(self, "_last_obs") else 0.0
+            obs[~mask] = self._last_obs[~mask]
         self._last_obs = obs.copy()
         return obs, infos
 
@@ -444,7 +445,8 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             self._act_hist[sel, 1:] = self._act_hist[sel, :-1].copy()
             self._act_hist[sel, 0] = a[sel]
         t_now = batch.step[sel] * batch.dt_s  # (the stepper's t_s)
-        sin, cos = sense.span_phase(self._speed_m_s[sel], t_now)
+        x = np.stack(positions_m(self._speed_m_s[sel], t_now, env.start_m, env.offsets_m), axis=1)
+        sin, cos = sense.span_phase(x)
         n = rows.size
         sig = {**meas, "speed_kmh": self._speed_kmh[sel, None], "span_sin": sin, "span_cos": cos,
                "ft_hist": self._ft_hist[sel].reshape(n, -1), "act_hist": self._act_hist[sel].reshape(n, -1),
@@ -466,7 +468,6 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             b, j0, j1 = int(rows[k]), int(i0[k]), int(i0[k] + done_sub[k])
             mean_F[k] = (np.add.reduce(self._rec_F[b, j0:j1], axis=0) / (j1 - j0) if j1 > j0
                          else self._rec_F[b, j1 - 1].copy())
-        x = np.stack(positions_m(self._speed_m_s[sel], t_now, env.start_m, env.offsets_m), axis=1)
         values = {"t_s": t_now, "position_m": x, "contact_force_N": fc, "pantograph_force_N": fc.sum(axis=2),
                   "actuator_force_N": true["actuator_N"], "command_force_N": cmd[sel],
                   "mean_pantograph_force_N": mean_F, "target_force_N": self._target[sel],
