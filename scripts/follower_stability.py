@@ -7,7 +7,9 @@ stiffness, as its force-direction half and as the penalty potential's whole, sym
 eigenvalues of the first-order system with and without it show whether the follower force
 destabilises the model itself (a positive real part: flutter or divergence, a physical instability
 that no implicit step can remove); one HHT-alpha step's spectral radius shows what the explicit,
-one-step-late coupling that was tried does, and what an implicit one does.
+one-step-late coupling that was tried does, and what an implicit one does. Both for the model's
+in-plane normal (a wire along X pushes normal to its axis: only the normal's turn in the Y-Z plane
+counts) and for the whole 3D turn, the strip's pitch included, as was first tried.
 
     .venv/bin/python scripts/follower_stability.py [--pantograph hybrid] [--force-N 93] [--kc 5e4,1e8]
 """
@@ -34,29 +36,32 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     pg = build_pantograph(load_pantograph(args.pantograph))
     print(f"{args.pantograph}: {pg.n_dof} DOFs, F0 = {args.force_N:g} N per strip")
-    print("| k_c (N/m) | wire at z (m) | max Re, no follower (1/s) | max Re, direction half (1/s) | "
+    print("| normal | k_c (N/m) | wire at z (m) | max Re, no follower (1/s) | max Re, direction half (1/s) | "
           "max Re, consistent tangent (1/s) | unstable modes (Hz) |")
-    print("|---|---|---|---|---|---|")
-    for kc in (float(v) for v in args.kc.split(",")):
-        for z in (float(v) for v in args.lateral.split(",")):
-            e0 = spectrum(pg, z, args.force_N, kc, False)
-            e1 = spectrum(pg, z, args.force_N, kc, True)
-            e2 = spectrum(pg, z, args.force_N, kc, True, consistent=True)
-            bad = sorted({round(abs(v.imag) / (2 * np.pi), 1) for v in np.concatenate([e1, e2]) if v.real > 1e-6})
-            print(f"| {kc:.0e} | {z:g} | {e0.real.max():.3g} | {e1.real.max():.3g} | {e2.real.max():.3g} | "
-                  f"{', '.join(f'{b:g}' for b in bad) or 'none'} |")
+    print("|---|---|---|---|---|---|---|")
+    forms = (("in-plane", True), ("3D", False))
+    for label, in_plane in forms:
+        for kc in (float(v) for v in args.kc.split(",")):
+            for z in (float(v) for v in args.lateral.split(",")):
+                e0 = spectrum(pg, z, args.force_N, kc, False)
+                e1 = spectrum(pg, z, args.force_N, kc, True, in_plane=in_plane)
+                e2 = spectrum(pg, z, args.force_N, kc, True, consistent=True, in_plane=in_plane)
+                bad = sorted({round(abs(v.imag) / (2 * np.pi), 1) for v in np.concatenate([e1, e2]) if v.real > 1e-6})
+                print(f"| {label} | {kc:.0e} | {z:g} | {e0.real.max():.3g} | {e1.real.max():.3g} | {e2.real.max():.3g} | "
+                      f"{', '.join(f'{b:g}' for b in bad) or 'none'} |")
     print()
     print(f"one HHT-alpha step (alpha = {args.alpha:g}): spectral radius with the follower term explicit (one step "
           "late) or implicit (in the step's matrix)")
-    print("| k_c (N/m) | wire at z (m) | dt (ms) | direction half, explicit | implicit | consistent, explicit | "
+    print("| normal | k_c (N/m) | wire at z (m) | dt (ms) | direction half, explicit | implicit | consistent, explicit | "
           "implicit |")
-    print("|---|---|---|---|---|---|---|")
-    for kc in (float(v) for v in args.kc.split(",")):
-        for z in (float(v) for v in args.lateral.split(",")):
-            mats = [matrices(pg, z, args.force_N, kc, c) for c in (False, True)]
-            for dt in (float(v) * 1e-3 for v in args.dt_ms.split(",")):
-                cells = [step_radius(*m, dt, args.alpha, implicit=imp) for m in mats for imp in (False, True)]
-                print(f"| {kc:.0e} | {z:g} | {1e3 * dt:g} | " + " | ".join(f"{c:.6f}" for c in cells) + " |")
+    print("|---|---|---|---|---|---|---|---|")
+    for label, in_plane in forms:
+        for kc in (float(v) for v in args.kc.split(",")):
+            for z in (float(v) for v in args.lateral.split(",")):
+                mats = [matrices(pg, z, args.force_N, kc, c, in_plane=in_plane) for c in (False, True)]
+                for dt in (float(v) * 1e-3 for v in args.dt_ms.split(",")):
+                    cells = [step_radius(*m, dt, args.alpha, implicit=imp) for m in mats for imp in (False, True)]
+                    print(f"| {label} | {kc:.0e} | {z:g} | {1e3 * dt:g} | " + " | ".join(f"{c:.6f}" for c in cells) + " |")
     return 0
 
 

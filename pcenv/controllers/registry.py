@@ -31,6 +31,20 @@ def env_key(env) -> tuple[str, str]:
     return env_id, u.actuator_params.location
 
 
+# fields added after gains were tuned, at the value that keeps the plant as it was: left out of the
+# parameters' digest there, so the stored keys still match (any other value changes the digest)
+LATER_DEFAULTS = {"contact_normal": "undeformed"}
+
+
+def _params_repr(p) -> str:
+    """repr(p) of a parameter dataclass, less the LATER_DEFAULTS fields at their value."""
+    if not dataclasses.is_dataclass(p):
+        return repr(p)
+    parts = [f"{f.name}={getattr(p, f.name)!r}" for f in dataclasses.fields(p)
+             if f.repr and not (f.name in LATER_DEFAULTS and getattr(p, f.name) == LATER_DEFAULTS[f.name])]
+    return f"{type(p).__qualname__}({', '.join(parts)})"
+
+
 def plant_key(env) -> dict:
     """What tuned gains depend on besides the id: the line, the pantograph, the steps and the actuator.
     Gains stored for another plant are not applied (a span-periodic feedforward adapted through another
@@ -39,7 +53,8 @@ def plant_key(env) -> dict:
     a = u.actuator_params
     import hashlib
 
-    digest = hashlib.sha256(repr((u.scenario.catenary, u.scenario.pantograph)).encode()).hexdigest()[:16]
+    text = f"({_params_repr(u.scenario.catenary)}, {_params_repr(u.scenario.pantograph)})"
+    digest = hashlib.sha256(text.encode()).hexdigest()[:16]
     return {"catenary": u.scenario.catenary.name, "n_spans": int(u.scenario.catenary.n_spans),
             "parameters_sha256": digest,  # every catenary and pantograph value (mesh and overrides included)
             "pantograph": u.scenario.pantograph.name, "n_pantographs": int(u.n_pantographs),

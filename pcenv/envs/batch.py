@@ -49,8 +49,13 @@ class BatchActuator:
 
 
 def rowsum(x: np.ndarray) -> np.ndarray:
-    """Each copy's sum of its samples (x: (B, ...)), reduced as ``np.add.reduce(row, axis=None)``."""
-    return np.add.reduce(x.reshape(x.shape[0], -1), axis=1)
+    """Each copy's sum of its samples (x: (B, ...)), reduced as ``np.add.reduce(row, axis=None)``.
+
+    Row by row on purpose: numpy's reduction along an axis of a 2D array is not bound to block its
+    pairwise sums as the single environment's 1D reduction does, and a copy must equal its single
+    environment to the bit."""
+    rows = np.ascontiguousarray(x.reshape(x.shape[0], -1))
+    return np.array([np.add.reduce(r, axis=None) for r in rows], dtype=float)
 
 
 def reward_terms_batch(w: dict, F: np.ndarray, Fc: np.ndarray, act: np.ndarray, max_force_N: float,

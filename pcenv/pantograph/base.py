@@ -85,6 +85,8 @@ class Pantograph(ABC):
         return 1.0
 
     friction_coefficient: float = 0.0
+    # the contact force along the deformed surface's normal (a follower force, linearised in the step)
+    deformed_normal: bool = False
 
     def sensor_rows(self, j: int) -> np.ndarray:
         """(3, n_dof) rows of collector j's accelerometer position (the strip centre): its X, Y, Z

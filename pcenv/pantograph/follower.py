@@ -5,7 +5,7 @@ The penalty force along the current surface normal derives from the potential k_
 the gap h = n(q) . (W - P(q)) (W the wire's centre, at r + gap along n; P the surface point, rows R;
 n = normalise(n0 + dN q)). Linearised about a static state pressed by F0, its tangent carries a
 geometric stiffness: the force-direction half F0 R^T P_n dN (P_n = I - n0 n0^T), or the potential's
-whole, symmetric Hessian F0 (R^T P_n dN + dN^T P_n R + r dN^T P_n dN). Here the wire is held fixed
+whole, symmetric Hessian F0 (R^T P_n dN + dN^T P_n R + h dN^T P_n dN). Here the wire is held fixed
 (an equivalent-stiffness model of the line at the contact), so only the pantograph's blocks appear;
 docs/pantographs.md ("Why, in numbers") gives the results and what is left out.
 """
@@ -19,28 +19,38 @@ SEED_WIRE_RADIUS_M = 0.00691  # configs/catenaries/seed.yaml
 
 
 def matrices(pg, lateral_m: float, force_N: float, k_c: float, consistent: bool = False,
-             wire_radius_m: float = SEED_WIRE_RADIUS_M):
+             wire_radius_m: float = SEED_WIRE_RADIUS_M, in_plane: bool = True):
     """(M, C, K with the contact springs, the follower stiffness K_g).
 
     K_g is the force-direction half F0 R^T P dN (``consistent=False``) or the penalty potential's
-    whole, symmetric tangent F0 (R^T P dN + dN^T P R + r dN^T P dN) (``consistent=True``): with the
-    gap h = n(q) . (W - P(q)) and the wire's centre W at r + gap along n, the Hessian of h adds the
-    transpose and the wire radius's lever term (W fixed here)."""
+    whole, symmetric tangent F0 (R^T P dN + dN^T P R + h dN^T P dN) (``consistent=True``): with the
+    gap h = n(q) . (W - P(q)) and the wire's centre W at h = r - F0 / k_c along n from the closest
+    point, the Hessian of h adds the transpose and the lever term (W fixed here). ``in_plane``
+    (the model, pcenv.solver.system): the force of a wire along X is normal to its axis, so only the
+    normal's turn in the Y-Z plane counts, P = t t^T with t = e_x x n0; otherwise the whole 3D
+    turn, P = I - n0 n0^T (the strip's pitch turning the force too, as was first tried)."""
     M, C, K = pg.mass.copy(), pg.damping.copy(), pg.stiffness.copy()
     Kg = np.zeros_like(K)
+    h = wire_radius_m - force_N / k_c
     for j in range(pg.n_collectors):
         rows, n0, dN, _ = pg.surface_point(j, lateral_m)
+        if in_plane:
+            n0 = np.array([0.0, n0[1], n0[2]]) / np.hypot(n0[1], n0[2])
+            t = np.array([0.0, -n0[2], n0[1]])
+            P = np.outer(t, t)
+        else:
+            P = np.eye(3) - np.outer(n0, n0)
         r = n0 @ rows
         K += k_c * np.outer(r, r)
-        P = np.eye(3) - np.outer(n0, n0)
         half = rows.T @ (P @ dN)
-        Kg += force_N * (half + half.T + wire_radius_m * dN.T @ P @ dN if consistent else half)
+        Kg += force_N * (half + half.T + h * dN.T @ P @ dN if consistent else half)
     return M, C, K, Kg
 
 
-def spectrum(pg, lateral_m: float, force_N: float, k_c: float, follower: bool, consistent: bool = False):
+def spectrum(pg, lateral_m: float, force_N: float, k_c: float, follower: bool, consistent: bool = False,
+             in_plane: bool = True):
     """Eigenvalues (1/s) of the linearised first-order system, with or without the follower term."""
-    M, C, K, Kg = matrices(pg, lateral_m, force_N, k_c, consistent)
+    M, C, K, Kg = matrices(pg, lateral_m, force_N, k_c, consistent, in_plane=in_plane)
     if follower:
         K = K + Kg
     n = M.shape[0]

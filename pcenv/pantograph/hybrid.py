@@ -36,6 +36,7 @@ class HybridPantograph(Pantograph):
         self.name = p.name
         self.contact_stiffness_N_m = p.contact_stiffness_N_m
         self.friction_coefficient = p.friction_coefficient
+        self.deformed_normal = p.contact_normal == "deformed"
         self.strip = ReducedStrip(p.strip, p.strip_modes)
         ns, m = self.N_STRIPS, self.strip.n_dof
         nf = len(p.frame_masses_kg)

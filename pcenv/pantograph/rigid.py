@@ -34,6 +34,7 @@ class RigidPantograph(Pantograph):
         self.name = p.name
         self.contact_stiffness_N_m = p.contact_stiffness_N_m
         self.friction_coefficient = p.friction_coefficient
+        self.deformed_normal = p.contact_normal == "deformed"
         nf = len(p.frame_masses_kg)
         ns, m = self.N_STRIPS, self.DOF_PER_STRIP
         n = m * ns + nf
@@ -77,12 +78,23 @@ class RigidPantograph(Pantograph):
 
     def contact_geometry(self, j: int, lateral_m: float, q: np.ndarray | None = None) -> ContactGeometry:
         """The flat strip's surface at ``lateral_m``: it moves by y + z theta vertically and with the
-        strip's translations along X and Z; its normal stays vertical (a rigid, flat strip)."""
+        strip's translations along X and Z. Its normal is vertical, or, in state q, the rolled
+        strip's (0, 1, -theta) normalised (the surface y + z theta slopes by theta)."""
         rows = np.zeros((3, self.n_dof))
         rows[0, self.DOF_PER_STRIP * j + 2] = 1.0
         rows[1] = self.contact_row(j, lateral_m)
         rows[2, self.DOF_PER_STRIP * j + 3] = 1.0
-        return ContactGeometry(rows=rows, normal=np.array([0.0, 1.0, 0.0]))
+        normal = np.array([0.0, 1.0, 0.0])
+        if q is not None:
+            normal[2] = -q[self.DOF_PER_STRIP * j + 1]
+            normal /= np.linalg.norm(normal)
+        return ContactGeometry(rows=rows, normal=normal)
+
+    def surface_point(self, j: int, lateral_m: float):
+        g = self.contact_geometry(j, lateral_m)
+        dN = np.zeros((3, self.n_dof))
+        dN[2, self.DOF_PER_STRIP * j + 1] = -1.0  # the roll turns the normal in the Y-Z plane
+        return g.rows, g.normal, dN, g.height_m
 
     @property
     def collector_mass_kg(self):

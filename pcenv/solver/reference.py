@@ -89,7 +89,14 @@ class ReferenceStepper:
         self.nc = len(system.collectors)
         self.kappa = np.concatenate([system.dropper_kappa, [c.k_c for c in system.collectors]])
         self.sigma = np.concatenate([-np.ones(self.nd), np.ones(self.nc)])
-        self._friction = any(p.friction_coefficient > 0 for p in system.pantographs)
+        self._mu = np.array([system.pantographs[c.pantograph].friction_coefficient for c in system.collectors])
+        # the follower contact: columns of A^-1 for every pantograph DOF, for its low-rank update
+        self._follow = [system.pantographs[c.pantograph].deformed_normal for c in system.collectors]
+        n_cat = system.catenary.n_dof
+        if any(self._follow):
+            E = np.zeros((n, n - n_cat))
+            E[np.arange(n_cat, n), np.arange(n - n_cat)] = 1.0
+            self._pan_rows = np.ascontiguousarray(self.lu.solve(E).T)  # (n_pantograph_dofs, n): A symmetric
         self.sensor_rows = [system.pantographs[c.pantograph].sensor_rows(c.index) for c in system.collectors]
         self._u0 = system.initial_state()
         self._lam_d0 = system.initial_dropper_force.copy()
@@ -155,19 +162,32 @@ class ReferenceStepper:
         step = self.step_index + 1
         t1 = step * self.dt_s
         f_extra = np.zeros(n) if extra_force is None else np.asarray(extra_force, dtype=float)
-        if self._friction:
-            # friction lags one step behind the normal force (explicit): it is small and smooth
-            f_extra = f_extra + sum(sy.friction_force(j, sy.collector_x(c, t1), self.lam_c[j], u)
-                                    for j, c in enumerate(sy.collectors))
         rhs = self.Ru @ u + self.Rv @ v + self.Ra @ a + sy.f_const - alpha * self.fnl
         rhs += (1 + alpha) * f_extra - alpha * self._f_extra
         u_pred = self.lu.solve(rhs)
-        bs, offs, Zc = [], np.zeros(nc), np.zeros((n, nc))
+        # each contact's gap row b and the row of the force it exerts per unit normal force, b + mu g
+        # (friction along the sliding direction of the step's start, with the step's normal force)
+        bs, fs, offs, Zc = [], [], np.zeros(nc), np.zeros((n, nc))
         for j, c in enumerate(sy.collectors):
-            dofs, w, off = sy.contact_vector(j, sy.collector_x(c, t1), u)
+            x1 = sy.collector_x(c, t1)
+            dofs, w, off = sy.contact_vector(j, x1, u)
             bs.append((dofs, w))
             offs[j] = off
             Zc[:, j] = self.cache.combine(dofs, w)
+            mu = self._mu[j]
+            if mu > 0.0:
+                gd, gw = sy.sliding_vector(j, x1, u, v)
+                Zc[:, j] += mu * self.cache.combine(gd, gw)
+                fs.append((np.concatenate([dofs, gd]), np.concatenate([w, mu * gw])))
+            else:
+                fs.append((dofs, w))
+        fol = self._follower_update(t1, u) if any(self._follow) else None
+        if fol is not None:
+            # A_eff = A + scale V^T S V (Woodbury): A_eff^-1 z = A^-1 z - Y C^-1 Y^T z, Y = A^-1 V^T;
+            # the geometric force -K_g (u1 - u0) moves scale K_g u0 to the right-hand side
+            Y, Cinv, SVu = fol.Y, fol.Cinv, fol.S @ fol.apply(u)
+            t = u_pred + scale * (Y @ SVu)
+            u_pred = t - Y @ (Cinv @ fol.apply(t))
         s_pred = np.concatenate([self.Bd @ u_pred, [w @ u_pred[d] for d, w in bs]])
         G = np.empty((nd + nc, nd + nc))
         G[:nd, :nd] = self.Gdd
@@ -175,6 +195,12 @@ class ReferenceStepper:
         for j, (d, w) in enumerate(bs):
             G[nd + j, :nd] = w @ self.Zd[d] if nd else 0.0
             G[nd + j, nd:] = w @ Zc[d]
+        if fol is not None:
+            # H = B Y: the interfaces' rows through the update; G_eff = G - H C^-1 H^T
+            HB = self.Bd @ Y if nd else np.zeros((0, Y.shape[1]))
+            H = np.vstack([HB, np.array([w @ Y[d] for d, w in bs])])
+            HF = np.vstack([HB, np.array([w @ Y[d] for d, w in fs])])  # the force rows through Y
+            G -= H @ Cinv @ HF.T
         offset = np.concatenate([sy.dropper_offset, offs])
         try:
             lam, self.active, self.iterations = solve_active_set(
@@ -184,18 +210,52 @@ class ReferenceStepper:
         lam_d, lam_c = lam[:nd], lam[nd:]
         ia = np.flatnonzero(lam_d)
         u1 = u_pred - scale * (self.Zd[:, ia] @ lam_d[ia] + Zc @ lam_c)
+        if fol is not None:
+            u1 += scale * (Y @ (Cinv @ (HF.T @ lam)))
         if not np.isfinite(u1).all() or np.max(np.abs(u1)) > 10.0:
             bad = "non-finite displacement" if not np.isfinite(u1).all() else \
                 f"displacement {np.max(np.abs(u1)):.3g} m exceeds 10 m"
             raise SimulationError(f"diverged ({bad}); reduce solver.dt_s or check the parameters",
                                   step=step, time_s=t1)
-        self.fnl = _nonlinear_force(n, self.Bd, lam_d, bs, lam_c)
+        self.fnl = _nonlinear_force(n, self.Bd, lam_d, fs, lam_c)
+        if fol is not None:
+            np.subtract.at(self.fnl, fol.cols, fol.transpose(fol.S @ fol.apply(u1 - u)))
         self.a = c0 * (u1 - u) - c2 * v - c3 * a
         self.v = c1 * (u1 - u) + c4 * v + c5 * a
         self.u = u1
         self.lam_d, self.lam_c = lam_d, lam_c
         self._f_extra = f_extra
         self.step_index = step
+
+    def _follower_update(self, t1: float, u: np.ndarray) -> _Follower | None:
+        """The follower contacts' low-rank term of the step's matrix, linearised in the starting
+        state u at each collector pressed at the step's start (none when no such contact)."""
+        sy = self.system
+        n_cat = sy.catenary.n_dof
+        parts = []
+        for j, c in enumerate(sy.collectors):
+            lam0 = self.lam_c[j]
+            if not self._follow[j] or lam0 <= 0.0:
+                continue
+            cols, V, h = sy.follower_rows(j, sy.collector_x(c, t1), u)
+            parts.append((cols, V, lam0 * np.array([[0.0, -1.0], [-1.0, h]])))
+        if not parts:
+            return None
+        m = 2 * len(parts)
+        YT = np.zeros((m, self.n))
+        S = np.zeros((m, m))
+        for i, (cols, V, Si) in enumerate(parts):
+            n_w = int(np.count_nonzero(cols < n_cat))  # wire DOFs first, then the pantograph's range
+            p0 = cols[n_w] - n_cat
+            YT[2 * i:2 * i + 2] = V[:, n_w:] @ self._pan_rows[p0:p0 + cols.size - n_w]
+            if n_w:
+                YT[2 * i:2 * i + 2] += V[:, :n_w] @ np.stack([self.cache.get(int(d)) for d in cols[:n_w]])
+            S[2 * i:2 * i + 2, 2 * i:2 * i + 2] = Si
+        fol = _Follower(parts, YT.T, S)
+        # C = S^-1 / scale + V A^-1 V^T (S^-1 per block: [[-h, -1], [-1, 0]] / lam0)
+        VY = np.vstack([V @ fol.Y[cols] for cols, V, _ in parts])
+        fol.Cinv = np.linalg.inv(np.linalg.inv(S) / self.scale + VY)
+        return fol
 
     @property
     def contact_normal(self) -> np.ndarray:
@@ -242,6 +302,22 @@ def integrate(system: CoupledSystem, duration_s: float, dt_s: float, alpha: floa
                                                                                       progress)
 
 
+class _Follower:
+    """The step's follower term V^T S V (V stacked from the collectors' rows on their DOFs)."""
+
+    def __init__(self, parts, Y, S):
+        self.parts, self.Y, self.S = parts, Y, S
+        self.cols = np.concatenate([cols for cols, _, _ in parts])
+
+    def apply(self, x: np.ndarray) -> np.ndarray:
+        """V x."""
+        return np.concatenate([V @ x[cols] for cols, V, _ in self.parts])
+
+    def transpose(self, y: np.ndarray) -> np.ndarray:
+        """V^T y, as values on ``cols``."""
+        return np.concatenate([V.T @ y[2 * i:2 * i + 2] for i, (_, V, _) in enumerate(self.parts)])
+
+
 def _nonlinear_force(n, Bd, lam_d, bs, lam_c) -> np.ndarray:
     f = -(Bd.T @ lam_d) if Bd.shape[0] else np.zeros(n)
     for (d, w), lc in zip(bs, lam_c):
@@ -261,7 +337,8 @@ def _record(hist: RawHistory, k: int, st: ReferenceStepper, sup):
         hist.collector_x_m[k, j] = x
         hist.contact_force_N[k, j] = lam * geo.normal[1]  # vertical (Y) component
         force = lam * geo.normal
-        force[0] += mu * lam
+        if mu > 0.0:
+            force += mu * lam * system.sliding_direction(j, x, u, st.v)
         hist.contact_force_xyz_N[k, j] = force
         sensor = st.sensor_rows[j]
         acc = sensor @ a[q]

@@ -7,6 +7,7 @@ the train). Everything here is solver-independent.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -98,13 +99,17 @@ class CoupledSystem:
 
     def contact_vector(self, j: int, x_m: float, u: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float]:
         """Collector j at wire position x: sparse b (dofs, weights) with b @ u = the approach of the
-        collector's surface to the wire along the surface normal, and the gap offset (penetration =
-        b @ u + offset). The contact force acts along the normal: -lam * b on the system."""
-        c = self.collectors[j]
+        collector's surface to the wire along the contact normal, and the gap offset (penetration =
+        b @ u + offset, exact in state u and linear about it). The contact force acts along the
+        normal: -lam * b on the system."""
         wp = self.catenary.wire_point(x_m)
         # in state u the surface point follows the relative lateral motion of wire and strip
         # (explicitly: u is the state at the start of the step)
-        geo = self.contact_geometry(c, x_m, u, wp)
+        geo, dz = self._contact_point(j, x_m, u, wp)
+        return self._approach(j, geo, x_m, wp, u, dz)
+
+    def _approach(self, j: int, geo, x_m: float, wp, u: np.ndarray | None, dz: float = 0.0):
+        c = self.collectors[j]
         n = geo.normal
         row = n @ geo.rows
         nz = np.flatnonzero(row)
@@ -116,42 +121,142 @@ class CoupledSystem:
         if abs(n[0]) > 0 and wp.dofs_u.size:
             dofs.append(wp.dofs_u)
             w.append(-n[0] * wp.weights_u)
-        # the wire is a cylinder of radius r touching the surface plane: the penetration is
-        # r - n . (wire centre - surface point); the centre and the point share the lateral position
+        # the wire is a cylinder of radius r touching the surface: the penetration is
+        # r - n . (wire centre - surface point). Vertically the two differ by the reference heights
+        # and the displacements; laterally the point lies under the wire (the relative lateral
+        # displacement, in b @ u, is taken back out) or dz beside it at the closest point
         r = self.catenary.params.contact_wire.radius_m
         offset = n[1] * (self._y_ref[j] + geo.height_m - self.wire_height_m(x_m)) + r
+        if n[2] != 0.0 and u is not None:
+            q = u[c.dof_offset:c.dof_offset + c.n_dof]
+            rel = geo.rows[2] @ q - (wp.weights_w @ u[wp.dofs_w] if wp.dofs_w.size else 0.0)
+            offset += n[2] * (dz - rel)
         return np.concatenate(dofs), np.concatenate(w), offset
 
-    def contact_geometry(self, c: Collector, x_m: float, u: np.ndarray | None = None, wp=None):
-        """Collector c's surface where the wire at x meets it: at the wire's stagger, moved by the
-        relative lateral motion of wire and strip in state ``u`` (none when u is None)."""
+    def _lateral(self, c: Collector, x_m: float, u: np.ndarray, wp) -> float:
+        """Where the wire lies across collector c's strip in state u: its stagger moved by the
+        relative lateral motion of wire and strip."""
         pg = self.pantographs[c.pantograph]
-        lateral = float(self.catenary.geo.stagger_m(x_m))
-        if u is None:
-            return pg.contact_geometry(c.index, lateral)
         q = u[c.dof_offset:c.dof_offset + c.n_dof]
-        wp = wp if wp is not None else self.catenary.wire_point(x_m)
+        lateral = float(self.catenary.geo.stagger_m(x_m))
         if wp.dofs_w.size:
             lateral += float(wp.weights_w @ u[wp.dofs_w])
-        lateral -= float(pg.contact_geometry(c.index, lateral).rows[2] @ q)
-        # The normal is the undeformed surface's at that point. Feeding the strip's deformed
-        # normal back (a follower force, explicit by one step) is unstable: on en50318 at
-        # 300 km/h with the hybrid strips it gave a force std of 123 N and 45 % contact loss
-        # against 37 N and none without it (docs/pantographs.md).
-        return pg.contact_geometry(c.index, lateral)
+        return lateral - float(pg.contact_geometry(c.index, lateral).rows[2] @ q)
 
-    def friction_force(self, j: int, x_m: float, normal_force_N: float, u: np.ndarray | None = None) -> np.ndarray:
-        """Sliding friction mu * F_n along X: forward on the wire, backward on the collector."""
+    def _contact_point(self, j: int, x_m: float, u: np.ndarray | None, wp):
+        """(geometry, dz) of collector j's contact point in state u; dz its lateral distance from
+        the point under the wire.
+
+        With the undeformed normal the point lies under the wire. With the deformed normal the
+        wire (a cylinder along X) touches the deformed strip where the surface's normal in the
+        Y-Z plane points at the wire's centre: from the point under the wire it moves by
+        -h n_z (h = r - penetration, the distance to the centre). The force acts along that
+        in-plane normal: a cylinder's contact force is perpendicular to its axis, so the strip's
+        pitch (the normal's X part) moves the contact across the strip's width but does not turn
+        the force. At that point the force is the gradient of the penalty potential (the gap is
+        stationary in the point's position), which keeps the step conservative."""
         c = self.collectors[j]
-        mu = self.pantographs[c.pantograph].friction_coefficient
-        f = np.zeros(self.n_dof)
-        if mu == 0.0 or normal_force_N <= 0.0:
-            return f
+        pg = self.pantographs[c.pantograph]
+        if u is None:
+            return pg.contact_geometry(c.index, float(self.catenary.geo.stagger_m(x_m))), 0.0
+        lateral = self._lateral(c, x_m, u, wp)
+        if not pg.deformed_normal:
+            return pg.contact_geometry(c.index, lateral), 0.0
+        q = u[c.dof_offset:c.dof_offset + c.n_dof]
+        geo = _in_plane(pg.contact_geometry(c.index, lateral, q))
+        d, w, off = self._approach(j, geo, x_m, wp, u)
+        h = self.catenary.params.contact_wire.radius_m - (w @ u[d] + off)
+        dz = -h * geo.normal[2]
+        return _in_plane(pg.contact_geometry(c.index, lateral + dz, q)), dz
+
+    def contact_geometry(self, c: Collector, x_m: float, u: np.ndarray | None = None, wp=None):
+        """Collector c's surface where it meets the wire at x: at the wire's stagger, moved by the
+        relative lateral motion of wire and strip in state ``u`` (none when u is None).
+
+        The normal is the undeformed surface's at that point unless the pantograph asks for the
+        deformed one (pantograph.contact_normal). The deformed normal fed back one step late is
+        unstable (on en50318 at 300 km/h, hybrid: 127 N std and 45 % loss against 37 N and none);
+        a solver that uses it carries its tangent in the step (:meth:`follower_rows`)."""
+        wp = wp if wp is not None else self.catenary.wire_point(x_m)
+        return self._contact_point(self.collectors.index(c), x_m, u, wp)[0]
+
+    @property
+    def has_follower(self) -> bool:
+        """Whether any pantograph's contact follows the deformed surface normal."""
+        return any(pg.deformed_normal for pg in self.pantographs)
+
+    def follower_rows(self, j: int, x_m: float, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+        """The follower contact's geometric stiffness for collector j in state u, factored for the
+        step: ``(cols, V, h)`` with ``K_g = lam V^T S V`` on the DOFs ``cols``, ``V`` (2, len(cols)),
+        ``S = [[0, -1], [-1, h]]`` and h the distance from the contact point to the wire's centre
+        (the wire's radius less the penetration).
+
+        The penalty force along the in-plane normal n(q) derives from k_c (r - h)^2 / 2 with
+        h = n(q) . (W - P) (W the wire's centre, P the contact point; docs/pantographs.md). Its
+        Hessian, with t = e_x x n the surface's tangent in the Y-Z plane, is
+        -a^T d - d^T a + h d^T d with a = t . d(W - P)/du (the relative motion along the surface)
+        and d = t . dN (the normal's turn with the strip's deformation, dN of
+        :meth:`Pantograph.surface_point`)."""
+        c = self.collectors[j]
+        pg = self.pantographs[c.pantograph]
         wp = self.catenary.wire_point(x_m)
-        f[wp.dofs_u] += mu * normal_force_N * wp.weights_u
+        geo, dz = self._contact_point(j, x_m, u, wp)
+        d, w, off = self._approach(j, geo, x_m, wp, u, dz)
+        h = self.catenary.params.contact_wire.radius_m - (w @ u[d] + off)
+        _, _, dN, _ = pg.surface_point(c.index, self._lateral(c, x_m, u, wp) + dz)
+        n = geo.normal
+        t = np.array([0.0, -n[2], n[1]])  # e_x x n
+        cols = [wp.dofs_v, wp.dofs_w, np.arange(c.dof_offset, c.dof_offset + c.n_dof)]
+        V = np.zeros((2, sum(a.size for a in cols)))
+        nv, nw = wp.dofs_v.size, wp.dofs_w.size
+        V[0, :nv] = t[1] * wp.weights_v
+        V[0, nv:nv + nw] = t[2] * wp.weights_w
+        V[0, nv + nw:] = -t @ geo.rows
+        V[1, nv + nw:] = t @ dN
+        return np.concatenate(cols), V, h
+
+    def sliding_vector(self, j: int, x_m: float, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Collector j's friction direction as a sparse row g (dofs, weights): the friction force on
+        the system is -mu lam g, backward on the strip and forward on the wire along their relative
+        sliding velocity in state (u, v).
+
+        The strip's material point at the contact moves at the train speed along X plus its own
+        vibration (its rows times the velocity); the wire's point at its vibration. Their relative
+        velocity, in the contact's tangent plane, gives the direction e (regularised Coulomb: over
+        sqrt(|v_t|^2 + SLIP_REG_M_S^2)), so lateral vibration tilts it; the contact point's sweep
+        across the strip with the stagger is not sliding of material and adds nothing."""
+        c = self.collectors[j]
+        wp = self.catenary.wire_point(x_m)
         geo = self.contact_geometry(c, x_m, u, wp)
-        f[c.dof_offset:c.dof_offset + c.n_dof] -= mu * normal_force_N * geo.rows[0]
-        return f
+        e = self._sliding_direction(c, geo, wp, v)
+        row = e @ geo.rows
+        nz = np.flatnonzero(row)
+        dofs, w = [nz + c.dof_offset], [row[nz]]
+        for axis, (d, wt) in enumerate(((wp.dofs_u, wp.weights_u), (wp.dofs_v, wp.weights_v),
+                                        (wp.dofs_w, wp.weights_w))):
+            if d.size and e[axis] != 0.0:
+                dofs.append(d)
+                w.append(-e[axis] * wt)
+        return np.concatenate(dofs), np.concatenate(w)
+
+    def sliding_direction(self, j: int, x_m: float, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """(3,) the regularised direction e of :meth:`sliding_vector`: friction pulls the wire along
+        +mu lam e and the strip along -mu lam e."""
+        c = self.collectors[j]
+        wp = self.catenary.wire_point(x_m)
+        return self._sliding_direction(c, self.contact_geometry(c, x_m, u, wp), wp, v)
+
+    def _sliding_direction(self, c: Collector, geo, wp, v: np.ndarray) -> np.ndarray:
+        n = geo.normal
+        q_dot = v[c.dof_offset:c.dof_offset + c.n_dof]
+        rel = geo.rows @ q_dot
+        rel[0] += self.speed_m_s
+        for axis, (d, w) in enumerate(((wp.dofs_u, wp.weights_u), (wp.dofs_v, wp.weights_v),
+                                       (wp.dofs_w, wp.weights_w))):
+            if d.size:
+                rel[axis] -= w @ v[d]
+        rel -= (n @ rel) * n
+        return rel / np.sqrt(rel @ rel + SLIP_REG_M_S**2)
 
     # ----------------------------------------------------------------- statics
     def initial_state(self) -> np.ndarray:
@@ -188,6 +293,16 @@ class CoupledSystem:
         self.initial_dropper_force = lam
         self.initial_dropper_active = active
         return u
+
+
+SLIP_REG_M_S = 1.0e-3  # regularisation of the sliding direction near zero slip (m/s)
+
+
+def _in_plane(geo):
+    """The geometry with its normal's X part removed (renormalised): the force of a wire along X."""
+    n = geo.normal.copy()
+    n[0] = 0.0
+    return dataclasses.replace(geo, normal=n / np.linalg.norm(n))
 
 
 def check_time_step(system: CoupledSystem, dt_s: float) -> None:

@@ -237,3 +237,22 @@ def test_repetitive_adapt_s_holds_the_learned_command_after_that_time(env):
     assert np.abs(f[-steps_per_span:] - f[-2 * steps_per_span:-steps_per_span]).max() > 1e-6  # free still learns
     with pytest.raises(ValueError, match="adapt_s"):
         RepetitiveController(lay, adapt_s=-1.0, **FLAT)
+
+
+def test_the_bundled_tuned_gains_apply_to_the_bundled_environments():
+    """Every stored entry's plant matches its environment as built today: a new parameter field (at the
+    value that keeps the plant) must not silently send a controller back to its defaults."""
+    import gymnasium as gym
+
+    from pcenv.controllers.registry import load_tuned, plant_key
+
+    checked = 0
+    for env_id, locations in load_tuned().items():
+        for location, controllers in locations.items():
+            env = gym.make(env_id, actuator={"location": location})
+            key = plant_key(env)
+            for name, entry in controllers.items():
+                assert entry["_tuned"]["plant"] == key, (env_id, location, name)
+                checked += 1
+            env.close()
+    assert checked >= 6

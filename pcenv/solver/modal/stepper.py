@@ -104,6 +104,10 @@ class ModalStepper:
                  dropper_window_m: float = 20.0, scheme: str = "exact",
                  cache: bool = True, max_active_set_iterations: int = 50):
         check_time_step(system, dt_s)
+        if system.has_follower:
+            raise ConfigError("pantograph.contact_normal", "deformed",
+                              "the modal solver carries the undeformed normal only; use solver.kind: "
+                              "reference for the deformed strip's normal, or contact_normal: undeformed")
         if not -1.0 / 3.0 <= alpha <= 0.0:
             raise ValueError(f"alpha={alpha}: HHT needs -1/3 <= alpha <= 0")
         if scheme not in SCHEMES:

@@ -1,0 +1,168 @@
+"""The contact along the deformed strip (pantograph.contact_normal: deformed) and friction along the
+sliding velocity, in the reference solver: closed-form force splits, the sliding direction, energy."""
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+from pcenv.config.bundled import load_scenario
+from pcenv.errors import ConfigError
+from pcenv.simulation import build_system
+from pcenv.solver.modal import ModalStepper
+from pcenv.solver.reference import ReferenceStepper
+
+# en50318 made 3D (stagger and lateral wire DOFs) and coarse, so the wire meets the strips off-centre
+LINE_3D = ["catenary.mesh.element_length_m=1.0", "catenary.stagger_m=0.2", "catenary.mesh.lateral=true",
+           "start_m=45", "solver.kind=reference"]
+THETA = 0.01  # rad
+
+
+def _system(pantograph, normal="deformed", extra=()):
+    s = load_scenario("en50318", LINE_3D + [f"pantograph={pantograph}", f"pantograph.contact_normal={normal}",
+                                            *extra])
+    return build_system(s)
+
+
+def _rolled_state(sy, pantograph):
+    """The static state with strip 0 rolled rigidly by THETA (+ raises its +Z end)."""
+    u = sy.initial_state()
+    c = sy.collectors[0]
+    pg = sy.pantographs[0]
+    q = np.zeros(c.n_dof)
+    if pantograph == "rigid":
+        q[1] = THETA
+    else:  # the mounts at z = -d and +d move by -d theta and +d theta: a rigid roll of the strip
+        d = pg.strip.params.mount.half_spacing_m
+        q[pg.strip.interface_index(0, "y")] = -d * THETA
+        q[pg.strip.interface_index(1, "y")] = d * THETA
+    u[c.dof_offset:c.dof_offset + c.n_dof] += q
+    return u
+
+
+@pytest.mark.parametrize("pantograph", ["rigid", "hybrid"])
+def test_a_rolled_strip_splits_the_normal_force_by_its_angle(pantograph):
+    sy = _system(pantograph)
+    u = _rolled_state(sy, pantograph)
+    c = sy.collectors[0]
+    x = sy.collector_x(c, 0.0)
+    n = sy.contact_geometry(c, x, u).normal
+    # the surface y = y0 + z theta has the normal (0, 1, -theta)/norm: F_z / F_y = -theta, no X part
+    np.testing.assert_allclose(n, np.array([0.0, 1.0, -THETA]) / np.hypot(1.0, THETA), atol=1e-9)
+    dofs, w, _ = sy.contact_vector(0, x, u)
+    wp = sy.catenary.wire_point(x)
+    on_w = np.isin(dofs, wp.dofs_w)
+    # the force -lam b pushes the wire sideways by lam n_z through its lateral DOFs
+    np.testing.assert_allclose(np.sort(w[on_w]), np.sort(-n[2] * wp.weights_w), rtol=1e-12)
+    # with the undeformed normal the same state keeps the force vertical
+    sy0 = _system(pantograph, "undeformed")
+    np.testing.assert_array_equal(sy0.contact_geometry(sy0.collectors[0], x, u).normal, [0.0, 1.0, 0.0])
+
+
+def test_a_pitched_strip_does_not_turn_the_force_of_a_wire_along_x():
+    # a cylinder's contact force is normal to its axis: the strip's pitch (twist about Z) tilts its
+    # surface normal in X but leaves the force in the Y-Z plane
+    sy = _system("hybrid")
+    u = sy.initial_state()
+    c = sy.collectors[0]
+    pg = sy.pantographs[0]
+    for mount in (0, 1):
+        u[c.dof_offset + pg.strip.interface_index(mount, "rz")] += 0.05
+    x = sy.collector_x(c, 0.0)
+    q = u[c.dof_offset:c.dof_offset + c.n_dof]
+    surface = pg.contact_geometry(0, float(sy.catenary.geo.stagger_m(x)), q).normal
+    assert abs(surface[0]) > 0.04  # the surface itself is pitched
+    assert sy.contact_geometry(c, x, u).normal[0] == 0.0
+
+
+def test_friction_follows_the_relative_sliding_velocity():
+    sy = _system("rigid", extra=["pantograph.friction_coefficient=0.2"])
+    sy.set_speed(36.0)  # 10 m/s
+    u = sy.initial_state()
+    c = sy.collectors[0]
+    x = sy.collector_x(c, 0.0)
+    wp = sy.catenary.wire_point(x)
+    v = np.zeros(sy.n_dof)
+    v[wp.dofs_w] = 1.0  # the wire sweeps sideways (at x: its interpolation of these DOFs)
+    w_dot = wp.weights_w @ v[wp.dofs_w]
+    assert abs(w_dot) > 0.5
+    e = sy.sliding_direction(0, x, u, v)
+    np.testing.assert_allclose(e, np.array([10.0, 0.0, -w_dot]) / np.hypot(10.0, w_dot), atol=1e-8)
+    v[:] = 0.0
+    v[c.dof_offset + 3] = -2.0  # the strip slides sideways at -2 m/s
+    e = sy.sliding_direction(0, x, u, v)
+    np.testing.assert_allclose(e, np.array([10.0, 0.0, -2.0]) / np.hypot(10.0, 2.0), atol=1e-8)
+    # the friction row: backward on the strip's X and Z, forward on the wire's lateral DOFs
+    dofs, w = sy.sliding_vector(0, x, u, v)
+    np.testing.assert_allclose(w[dofs == c.dof_offset + 2], e[0])
+    np.testing.assert_allclose(w[dofs == c.dof_offset + 3], e[2])
+    np.testing.assert_allclose(np.sort(w[np.isin(dofs, wp.dofs_w)]), np.sort(-e[2] * wp.weights_w))
+
+
+def _energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> tuple[float, float]:
+    """Max |E(t) - E(0)| and the perturbation's energy for the undamped, frictionless line at rest
+    with the pantograph's DOFs kicked (random velocities, 4.45 mJ), trapezoidal rule (alpha = 0)."""
+    sy = _system("hybrid", normal, ["pantograph.friction_coefficient=0", "pantograph.strip_damping_ratio=0",
+                                    "pantograph.frame_damping_Ns_m=[0, 0]", "catenary.damping.alpha_1_s=0",
+                                    "catenary.damping.beta_s=0"])
+    sy.set_speed(0.0)  # a standing contact: the system is autonomous, its energy a constant
+    st = ReferenceStepper(sy, dt_s, 0.0)
+    n_cat = sy.catenary.n_dof
+    v = np.zeros(sy.n_dof)
+    v[n_cat:] = np.random.default_rng(0).normal(size=sy.n_dof - n_cat)
+    kick = 0.5 * 3.56 * 0.05**2
+    v *= np.sqrt(kick / (0.5 * v @ (sy.M @ v)))
+    st.v = v
+    st.a = spla.spsolve(sy.M.tocsc(), sy.f_const - sy.K @ st.u + st.fnl)  # consistent with the kick
+
+    def energy():
+        u, v = st.u, st.v
+        e = 0.5 * v @ (sy.M @ v) + 0.5 * u @ (sy.K @ u) - sy.f_const @ u
+        for j, c in enumerate(sy.collectors):
+            d, w, off = sy.contact_vector(j, sy.collector_x(c, st.t_s), u)
+            e += 0.5 * c.k_c * max(w @ u[d] + off, 0.0) ** 2
+        return e
+
+    e0 = energy()
+    drift = 0.0
+    for _ in range(int(round(duration_s / dt_s))):
+        st.step()
+        assert st.slack_droppers == 0 and st.lam_c.min() > 0  # no switch of the piecewise laws
+        drift = max(drift, abs(energy() - e0))
+    return drift, kick
+
+
+def test_the_follower_contact_conserves_energy_and_the_undeformed_normal_does_not():
+    drift, kick = _energy_drift("deformed", 1e-3)
+    assert drift < 1e-4 * kick  # measured 4.8e-5 of the kick
+    drift_half, _ = _energy_drift("deformed", 5e-4)
+    assert drift_half < 1e-4 * kick
+    # the undeformed normal's force is not the gradient of its gap when the point slides over the
+    # bent strip (the gap changes by the slope times the slide): 40 times the drift, measured
+    drift0, _ = _energy_drift("undeformed", 1e-3)
+    assert drift0 > 10 * drift
+
+
+def test_the_modal_solver_refuses_the_deformed_normal():
+    s = load_scenario("en50318", ["pantograph=hybrid", "pantograph.contact_normal=deformed",
+                                  "catenary.mesh.element_length_m=1.0"])
+    with pytest.raises(ConfigError, match="pantograph.contact_normal"):
+        ModalStepper(build_system(s), 1e-3)
+
+
+@pytest.mark.parametrize("pantograph", ["hybrid", "rigid"])
+def test_on_the_seed_line_the_deformed_normal_gives_z_forces_and_x_is_not_a_fixed_multiple(pantograph):
+    from pcenv.simulation import simulate
+
+    short = ["catenary.n_spans=2", "catenary.mesh.element_length_m=1.0", "start_m=10", "end_m=90",
+             "section_m=[20, 80]", "solver.dt_s=0.001", "solver.kind=reference", f"pantograph={pantograph}"]
+    out = {}
+    for normal in ("undeformed", "deformed"):
+        r = simulate(load_scenario("seed-350-hybrid", short + [f"pantograph.contact_normal={normal}"]))
+        sec = r._in_section(0)
+        out[normal] = [r.force_component_N(0, k)[sec] for k in range(3)]
+    fx, fy, fz = out["deformed"]
+    assert fz.std() > 2.0  # the rolled, bent strip turns the force sideways (N)
+    ratio = fx / fy
+    assert ratio.max() - ratio.min() > 1e-4  # friction over the normal's vertical part and its direction
+    fx0, fy0, fz0 = out["undeformed"]
+    assert fz0.std() < 0.1 * fz.std()
