@@ -8,13 +8,14 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-# Only the sign of zero is relaxed: no reassociation, no fused multiply-adds, no reciprocals.
-# With them (reassoc, contract, arcp, until session 13) LLVM ordered sums by the context it compiled
-# a function in, and the batch kernel loaded from numba's disk cache differed in the last bit from
-# one compiled in the process (AMD EPYC, AVX2/FMA): the native vector environment then no longer
-# equalled its single environments, and a training's result depended on the cache's state. NaN and
-# inf keep their IEEE meaning, so divergence is still detected.
-FM = {"nsz"}
+# Reductions may be reassociated (and vectorised); NaN and inf keep their IEEE meaning so that
+# divergence is still detected. Results are bit-identical run to run on one machine and build, for
+# a kernel compiled in the process. Known defect (session 13, AMD EPYC, AVX2/FMA): the batch kernel
+# loaded from numba's disk cache can differ in the last bit from the single one, so the native
+# vector environment equals its single environments only when compiled in the process. Without
+# reassoc, contract and arcp both agree either way, but the kernel runs 1.7 times slower
+# (docs/benchmarks.md, "Fast-math and the disk cache").
+FM = {"reassoc", "contract", "nsz", "arcp"}
 
 
 @njit(cache=True, fastmath=FM)
