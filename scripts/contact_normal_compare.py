@@ -5,8 +5,9 @@ percentiles of F_z / F_y and F_x / F_y (where F_y > 50 N), the 0-20 Hz std of th
 force, contact loss, the strips' unfiltered X and Z acceleration std and the wall time.
 
     .venv/bin/python scripts/contact_normal_compare.py [--scenario seed-350-hybrid ...] [--set KEY=VALUE ...]
+        [--normal deformed]
 
-Defaults: seed-350-hybrid and seed-350-rigid at 0.5 m and 1 ms (docs/pantographs.md, "The deformed
+Defaults: seed-350-hybrid and seed-350-rigid on their 0.25 m mesh at 1 ms (docs/pantographs.md, "The deformed
 normal"), en50318 with the hybrid pantograph at 300 km/h.
 """
 
@@ -45,13 +46,15 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", action="append", help="bundled scenario (repeatable; default: the three above)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override for every run")
+    ap.add_argument("--normal", action="append", choices=("undeformed", "deformed"),
+                    help="only this normal (repeatable; default both)")
     args = ap.parse_args(argv)
     names = args.scenario or list(DEFAULT)
     print("| scenario | normal | F_z std (N) | F_z/F_y 1-99 % | F_x/F_y 1-99 % | 0-20 Hz std (N) | loss (%) | "
           "a_x std (m/s^2) | a_z std (m/s^2) | wall (s) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for name in names:
-        for normal in ("undeformed", "deformed"):
+        for normal in args.normal or ("undeformed", "deformed"):
             print(_row(name, normal, DEFAULT.get(name, []) + args.set), flush=True)
     return 0
 
