@@ -43,10 +43,12 @@ EXPLANATIONS = {
     6: "Finding 6: the trailing pantograph's force fluctuates a little more than the leading one's, by about "
        "the same factor in both models (Fig. 16): not much more in the hybrid model, and in the rigid model not "
        "close to the leading one's, as the paper has it.",
-    7: "Finding 7: the contact normal is the undeformed strip's (vertical on the flat part) and friction acts "
-       "along X, so in both models the X force is 0.2 x the vertical force (their histories correlate fully) "
-       "and the Z force is zero. The hybrid's X and Z forces cannot differ from the rigid's until the contact "
-       "follows the deformed strip, which needs the follower force in the step (docs/pantographs.md).",
+    7: "Finding 7: the reproduction runs the modal solver, whose contact normal is the undeformed strip's "
+       "(vertical on the flat part), with friction along X, so in both models the X force is 0.2 x the "
+       "vertical force (their histories correlate fully) and the Z force is zero. The reference solver carries "
+       "the deformed normal (`pantograph.contact_normal: deformed`, docs/pantographs.md): on the seed line at "
+       "350 km/h the Z force std is then 11.13 N (hybrid) and 11.53 N (rigid), a ratio of 0.97, so the "
+       "criterion would still miss; X stays friction in both (a wire's force is normal to its axis).",
 }
 
 
