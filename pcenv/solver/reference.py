@@ -168,20 +168,20 @@ class ReferenceStepper:
         # each contact's gap row b and the row of the force it exerts per unit normal force, b + mu g
         # (friction along the sliding direction of the step's start, with the step's normal force)
         bs, fs, offs, Zc = [], [], np.zeros(nc), np.zeros((n, nc))
-        for j, c in enumerate(sy.collectors):
-            x1 = sy.collector_x(c, t1)
-            dofs, w, off = sy.contact_vector(j, x1, u)
+        contacts = [sy.contact(j, sy.collector_x(c, t1), u) for j, c in enumerate(sy.collectors)]
+        for j, k in enumerate(contacts):
+            dofs, w = k.dofs, k.weights
             bs.append((dofs, w))
-            offs[j] = off
+            offs[j] = k.offset
             Zc[:, j] = self.cache.combine(dofs, w)
             mu = self._mu[j]
             if mu > 0.0:
-                gd, gw = sy.sliding_vector(j, x1, u, v)
+                gd, gw = sy.sliding_vector(j, None, u, v, contact=k)
                 Zc[:, j] += mu * self.cache.combine(gd, gw)
                 fs.append((np.concatenate([dofs, gd]), np.concatenate([w, mu * gw])))
             else:
                 fs.append((dofs, w))
-        fol = self._follower_update(t1, u) if any(self._follow) else None
+        fol = self._follower_update(u, contacts) if any(self._follow) else None
         if fol is not None:
             # A_eff = A + scale V^T S V (Woodbury): A_eff^-1 z = A^-1 z - Y C^-1 Y^T z, Y = A^-1 V^T;
             # the geometric force -K_g (u1 - u0) moves scale K_g u0 to the right-hand side
@@ -199,7 +199,7 @@ class ReferenceStepper:
             # H = B Y: the interfaces' rows through the update; G_eff = G - H C^-1 H^T
             HB = self.Bd @ Y if nd else np.zeros((0, Y.shape[1]))
             H = np.vstack([HB, np.array([w @ Y[d] for d, w in bs])])
-            HF = np.vstack([HB, np.array([w @ Y[d] for d, w in fs])])  # the force rows through Y
+            HF = H if not self._mu.any() else np.vstack([HB, np.array([w @ Y[d] for d, w in fs])])  # force rows
             G -= H @ Cinv @ HF.T
         offset = np.concatenate([sy.dropper_offset, offs])
         try:
@@ -227,17 +227,18 @@ class ReferenceStepper:
         self._f_extra = f_extra
         self.step_index = step
 
-    def _follower_update(self, t1: float, u: np.ndarray) -> _Follower | None:
+    def _follower_update(self, u: np.ndarray, contacts) -> _Follower | None:
         """The follower contacts' low-rank term of the step's matrix, linearised in the starting
-        state u at each collector pressed at the step's start (none when no such contact)."""
+        state u (``contacts``: each collector's there) at each collector pressed at the step's
+        start (none when no such contact)."""
         sy = self.system
         n_cat = sy.catenary.n_dof
         parts = []
-        for j, c in enumerate(sy.collectors):
+        for j, k in enumerate(contacts):
             lam0 = self.lam_c[j]
             if not self._follow[j] or lam0 <= 0.0:
                 continue
-            cols, V, h = sy.follower_rows(j, sy.collector_x(c, t1), u)
+            cols, V, h = sy.follower_rows(j, None, u, contact=k)
             parts.append((cols, V, lam0 * np.array([[0.0, -1.0], [-1.0, h]])))
         if not parts:
             return None
@@ -251,11 +252,7 @@ class ReferenceStepper:
             if n_w:
                 YT[2 * i:2 * i + 2] += V[:, :n_w] @ np.stack([self.cache.get(int(d)) for d in cols[:n_w]])
             S[2 * i:2 * i + 2, 2 * i:2 * i + 2] = Si
-        fol = _Follower(parts, YT.T, S)
-        # C = S^-1 / scale + V A^-1 V^T (S^-1 per block: [[-h, -1], [-1, 0]] / lam0)
-        VY = np.vstack([V @ fol.Y[cols] for cols, V, _ in parts])
-        fol.Cinv = np.linalg.inv(np.linalg.inv(S) / self.scale + VY)
-        return fol
+        return _Follower(parts, YT.T, S, self.scale)
 
     @property
     def contact_normal(self) -> np.ndarray:
@@ -305,9 +302,13 @@ def integrate(system: CoupledSystem, duration_s: float, dt_s: float, alpha: floa
 class _Follower:
     """The step's follower term V^T S V (V stacked from the collectors' rows on their DOFs)."""
 
-    def __init__(self, parts, Y, S):
+    def __init__(self, parts, Y, S, scale: float):
         self.parts, self.Y, self.S = parts, Y, S
         self.cols = np.concatenate([cols for cols, _, _ in parts])
+        # the Woodbury capacitance's inverse: C = S^-1 / scale + V A^-1 V^T (S^-1 per block:
+        # [[-h, -1], [-1, 0]] / lam0)
+        VY = np.vstack([V @ Y[cols] for cols, V, _ in parts])
+        self.Cinv = np.linalg.inv(np.linalg.inv(S) / scale + VY)
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         """V x."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -30,6 +31,7 @@ class Collector:
     k_c: float
     static_force_N: float
     share: float  # of the pantograph's uplift carried at rest
+    number: int = 0  # its index in CoupledSystem.collectors
 
 
 class CoupledSystem:
@@ -57,7 +59,8 @@ class CoupledSystem:
             shares = pg.static_shares()
             for j in range(pg.n_collectors):
                 self.collectors.append(Collector(i, j, off, pg.n_dof, float(pg.collector_offsets_m[j]),
-                                                 pg.contact_stiffness_N_m, 0.0, float(shares[j])))
+                                                 pg.contact_stiffness_N_m, 0.0, float(shares[j]),
+                                                 len(self.collectors)))
             off += pg.n_dof
         self.n_dof = off
         self.M = sp.block_diag(blocks_M, format="csr")
@@ -102,25 +105,23 @@ class CoupledSystem:
         collector's surface to the wire along the contact normal, and the gap offset (penetration =
         b @ u + offset, exact in state u and linear about it). The contact force acts along the
         normal: -lam * b on the system."""
+        k = self.contact(j, x_m, u)
+        return k.dofs, k.weights, k.offset
+
+    def contact(self, j: int, x_m: float, u: np.ndarray | None = None) -> Contact:
+        """Collector j's contact at wire position x in state u, evaluated once for every use in a
+        step (:meth:`contact_vector`, :meth:`follower_rows`, :meth:`sliding_vector`)."""
         wp = self.catenary.wire_point(x_m)
         # in state u the surface point follows the relative lateral motion of wire and strip
         # (explicitly: u is the state at the start of the step)
-        geo, dz = self._contact_point(j, x_m, u, wp)
-        return self._approach(j, geo, x_m, wp, u, dz)
+        geo, lateral, dz = self._contact_point(j, x_m, u, wp)
+        dofs, w, off = self._approach(j, geo, x_m, wp, u, dz)
+        return Contact(wp, geo, lateral, dz, dofs, w, off)
 
     def _approach(self, j: int, geo, x_m: float, wp, u: np.ndarray | None, dz: float = 0.0):
         c = self.collectors[j]
         n = geo.normal
-        row = n @ geo.rows
-        nz = np.flatnonzero(row)
-        dofs = [nz + c.dof_offset, wp.dofs_v]
-        w = [row[nz], -n[1] * wp.weights_v]
-        if abs(n[2]) > 0 and wp.dofs_w.size:
-            dofs.append(wp.dofs_w)
-            w.append(-n[2] * wp.weights_w)
-        if abs(n[0]) > 0 and wp.dofs_u.size:
-            dofs.append(wp.dofs_u)
-            w.append(-n[0] * wp.weights_u)
+        dofs, w = self._row(c, n, geo, wp, always_vertical=True, axes=(1, 2, 0))
         # the wire is a cylinder of radius r touching the surface: the penetration is
         # r - n . (wire centre - surface point). Vertically the two differ by the reference heights
         # and the displacements; laterally the point lies under the wire (the relative lateral
@@ -131,7 +132,22 @@ class CoupledSystem:
             q = u[c.dof_offset:c.dof_offset + c.n_dof]
             rel = geo.rows[2] @ q - (wp.weights_w @ u[wp.dofs_w] if wp.dofs_w.size else 0.0)
             offset += n[2] * (dz - rel)
-        return np.concatenate(dofs), np.concatenate(w), offset
+        return dofs, w, offset
+
+    @staticmethod
+    def _row(c: Collector, e: np.ndarray, geo, wp, always_vertical: bool = False, axes=(0, 1, 2)):
+        """Sparse row (dofs, weights) of e . (dP - dW): the strip's surface point minus the wire's
+        point along the direction e (the wire's DOFs of an axis only where e has a part on it),
+        the wire's axes in the order ``axes``."""
+        row = e @ geo.rows
+        nz = np.flatnonzero(row)
+        dofs, w = [nz + c.dof_offset], [row[nz]]
+        for axis in axes:
+            d, wt = _wire_axis(wp, axis)
+            if d.size and (e[axis] != 0.0 or (axis == 1 and always_vertical)):
+                dofs.append(d)
+                w.append(-e[axis] * wt)
+        return np.concatenate(dofs), np.concatenate(w)
 
     def _lateral(self, c: Collector, x_m: float, u: np.ndarray, wp) -> float:
         """Where the wire lies across collector c's strip in state u: its stagger moved by the
@@ -158,16 +174,17 @@ class CoupledSystem:
         c = self.collectors[j]
         pg = self.pantographs[c.pantograph]
         if u is None:
-            return pg.contact_geometry(c.index, float(self.catenary.geo.stagger_m(x_m))), 0.0
+            lateral = float(self.catenary.geo.stagger_m(x_m))
+            return pg.contact_geometry(c.index, lateral), lateral, 0.0
         lateral = self._lateral(c, x_m, u, wp)
         if not pg.deformed_normal:
-            return pg.contact_geometry(c.index, lateral), 0.0
+            return pg.contact_geometry(c.index, lateral), lateral, 0.0
         q = u[c.dof_offset:c.dof_offset + c.n_dof]
         geo = _in_plane(pg.contact_geometry(c.index, lateral, q))
         d, w, off = self._approach(j, geo, x_m, wp, u)
         h = self.catenary.params.contact_wire.radius_m - (w @ u[d] + off)
         dz = -h * geo.normal[2]
-        return _in_plane(pg.contact_geometry(c.index, lateral + dz, q)), dz
+        return _in_plane(pg.contact_geometry(c.index, lateral + dz, q)), lateral, dz
 
     def contact_geometry(self, c: Collector, x_m: float, u: np.ndarray | None = None, wp=None):
         """Collector c's surface where it meets the wire at x: at the wire's stagger, moved by the
@@ -178,14 +195,15 @@ class CoupledSystem:
         unstable (on en50318 at 300 km/h, hybrid: 127 N std and 45 % loss against 37 N and none);
         a solver that uses it carries its tangent in the step (:meth:`follower_rows`)."""
         wp = wp if wp is not None else self.catenary.wire_point(x_m)
-        return self._contact_point(self.collectors.index(c), x_m, u, wp)[0]
+        return self._contact_point(c.number, x_m, u, wp)[0]
 
     @property
     def has_follower(self) -> bool:
         """Whether any pantograph's contact follows the deformed surface normal."""
         return any(pg.deformed_normal for pg in self.pantographs)
 
-    def follower_rows(self, j: int, x_m: float, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    def follower_rows(self, j: int, x_m: float | None, u: np.ndarray,
+                      contact: Contact | None = None) -> tuple[np.ndarray, np.ndarray, float]:
         """The follower contact's geometric stiffness for collector j in state u, factored for the
         step: ``(cols, V, h)`` with ``K_g = lam V^T S V`` on the DOFs ``cols``, ``V`` (2, len(cols)),
         ``S = [[0, -1], [-1, h]]`` and h the distance from the contact point to the wire's centre
@@ -196,14 +214,13 @@ class CoupledSystem:
         Hessian, with t = e_x x n the surface's tangent in the Y-Z plane, is
         -a^T d - d^T a + h d^T d with a = t . d(W - P)/du (the relative motion along the surface)
         and d = t . dN (the normal's turn with the strip's deformation, dN of
-        :meth:`Pantograph.surface_point`)."""
+        :meth:`Pantograph.surface_point`). ``contact``: :meth:`contact` in this state, if at hand (x_m is then not used)."""
         c = self.collectors[j]
         pg = self.pantographs[c.pantograph]
-        wp = self.catenary.wire_point(x_m)
-        geo, dz = self._contact_point(j, x_m, u, wp)
-        d, w, off = self._approach(j, geo, x_m, wp, u, dz)
-        h = self.catenary.params.contact_wire.radius_m - (w @ u[d] + off)
-        _, _, dN, _ = pg.surface_point(c.index, self._lateral(c, x_m, u, wp) + dz)
+        k = contact if contact is not None else self.contact(j, x_m, u)
+        wp, geo = k.wp, k.geo
+        h = self.catenary.params.contact_wire.radius_m - (k.weights @ u[k.dofs] + k.offset)
+        _, _, dN, _ = pg.surface_point(c.index, k.lateral_m + k.dz_m)
         n = geo.normal
         t = np.array([0.0, -n[2], n[1]])  # e_x x n
         cols = [wp.dofs_v, wp.dofs_w, np.arange(c.dof_offset, c.dof_offset + c.n_dof)]
@@ -215,10 +232,11 @@ class CoupledSystem:
         V[1, nv + nw:] = t @ dN
         return np.concatenate(cols), V, h
 
-    def sliding_vector(self, j: int, x_m: float, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def sliding_vector(self, j: int, x_m: float | None, u: np.ndarray, v: np.ndarray,
+                       contact: Contact | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Collector j's friction direction as a sparse row g (dofs, weights): the friction force on
         the system is -mu lam g, backward on the strip and forward on the wire along their relative
-        sliding velocity in state (u, v).
+        sliding velocity in state (u, v). ``contact``: :meth:`contact` in state u, if at hand (x_m is then not used).
 
         The strip's material point at the contact moves at the train speed along X plus its own
         vibration (its rows times the velocity); the wire's point at its vibration. Their relative
@@ -226,18 +244,8 @@ class CoupledSystem:
         sqrt(|v_t|^2 + SLIP_REG_M_S^2)), so lateral vibration tilts it; the contact point's sweep
         across the strip with the stagger is not sliding of material and adds nothing."""
         c = self.collectors[j]
-        wp = self.catenary.wire_point(x_m)
-        geo = self.contact_geometry(c, x_m, u, wp)
-        e = self._sliding_direction(c, geo, wp, v)
-        row = e @ geo.rows
-        nz = np.flatnonzero(row)
-        dofs, w = [nz + c.dof_offset], [row[nz]]
-        for axis, (d, wt) in enumerate(((wp.dofs_u, wp.weights_u), (wp.dofs_v, wp.weights_v),
-                                        (wp.dofs_w, wp.weights_w))):
-            if d.size and e[axis] != 0.0:
-                dofs.append(d)
-                w.append(-e[axis] * wt)
-        return np.concatenate(dofs), np.concatenate(w)
+        k = contact if contact is not None else self.contact(j, x_m, u)
+        return self._row(c, self._sliding_direction(c, k.geo, k.wp, v), k.geo, k.wp)
 
     def sliding_direction(self, j: int, x_m: float, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """(3,) the regularised direction e of :meth:`sliding_vector`: friction pulls the wire along
@@ -251,8 +259,8 @@ class CoupledSystem:
         q_dot = v[c.dof_offset:c.dof_offset + c.n_dof]
         rel = geo.rows @ q_dot
         rel[0] += self.speed_m_s
-        for axis, (d, w) in enumerate(((wp.dofs_u, wp.weights_u), (wp.dofs_v, wp.weights_v),
-                                       (wp.dofs_w, wp.weights_w))):
+        for axis in range(3):
+            d, w = _wire_axis(wp, axis)
             if d.size:
                 rel[axis] -= w @ v[d]
         rel -= (n @ rel) * n
@@ -296,6 +304,23 @@ class CoupledSystem:
 
 
 SLIP_REG_M_S = 1.0e-3  # regularisation of the sliding direction near zero slip (m/s)
+
+
+class Contact(NamedTuple):
+    """One collector's contact in one state (:meth:`CoupledSystem.contact`)."""
+
+    wp: object  # the wire point (pcenv.catenary.model)
+    geo: object  # the surface's ContactGeometry there
+    lateral_m: float  # where the wire lies across the strip
+    dz_m: float  # the closest point's lateral distance from there
+    dofs: np.ndarray  # b: the approach row's DOFs ...
+    weights: np.ndarray  # ... and weights
+    offset: float  # penetration = b @ u + offset
+
+
+def _wire_axis(wp, axis: int):
+    """(dofs, weights) of the wire point's displacement along X (0), Y (1) or Z (2)."""
+    return ((wp.dofs_u, wp.weights_u), (wp.dofs_v, wp.weights_v), (wp.dofs_w, wp.weights_w))[axis]
 
 
 def _in_plane(geo):
