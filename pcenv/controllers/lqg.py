@@ -24,6 +24,7 @@ import scipy.linalg as sla
 
 from pcenv.controllers.base import Controller
 from pcenv.controllers.feedback import _positive
+from pcenv.numerics.threads import single_blas_thread
 
 
 @dataclass(frozen=True)
@@ -78,6 +79,7 @@ def wire_stiffness_N_m(env) -> float:
     return _STIFFNESS[key]
 
 
+@single_blas_thread
 def design(env, p: LQGParams) -> LQGDesign:
     u = env.unwrapped
     pg = u._pantograph
@@ -95,9 +97,11 @@ def design(env, p: LQGParams) -> LQGDesign:
     frame = up / float(up @ up)
     w2, phi = sla.eigh(Kt, M)
     # keep the lowest modes that the actuator, the contact or the frame sensor see at all (the flexible
-    # pan-head's roll and lateral pairs are invisible to all three: they would fill the budget)
+    # pan-head's roll and lateral pairs are invisible to all three: they would fill the budget). On the
+    # bundled pantographs the visible modes score >= 0.5 of the largest and the invisible ones <= 1.2e-9,
+    # round-off that moves with the BLAS thread count: the cut sits far from both
     seen = np.max(np.abs(np.vstack([b @ phi, R @ phi, frame @ phi])), axis=0)
-    visible = np.flatnonzero(seen > 1e-9 * seen.max())
+    visible = np.flatnonzero(seen > 1e-6 * seen.max())
     keep = visible[:min(p.modes, visible.size)]
     w2, phi = w2[keep], phi[:, keep]
     m = keep.size

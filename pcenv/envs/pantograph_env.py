@@ -21,7 +21,7 @@ from pcenv.config.loader import ArgumentError, from_dict, lenient_float, to_dict
 from pcenv.config.schema import CatenaryParams, ScenarioParams
 from pcenv.envs import _docs
 from pcenv.envs.actuator import Actuator, action_to_command_N
-from pcenv.envs.episode import Episode
+from pcenv.envs.episode import Episode, mean_in_order
 from pcenv.envs.params import EnvParams
 from pcenv.envs.presets import load_presets
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
@@ -609,8 +609,7 @@ class PantographEnv(gym.Env):
             ep.ft_hist[1:] = ep.ft_hist[:-1].copy()
             ep.ft_hist[0] = meas["force_N"]
         info = {**self._state_info(ep, true), "command_force_N": cmd.copy(),
-                "mean_pantograph_force_N": (np.add.reduce(F_pan, axis=0) / (i1 - i0) if i1 > i0  # = mean(axis=0)
-                                            else ep.rec_F[i1 - 1].copy()),
+                "mean_pantograph_force_N": mean_in_order(F_pan) if i1 > i0 else ep.rec_F[i1 - 1].copy(),
                 "target_force_N": ep.target_N, "speed_kmh": ep.speed_kmh}
         for name in REWARD_TERMS:
             info[f"reward_{name}"] = terms[name]

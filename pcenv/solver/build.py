@@ -18,10 +18,12 @@ from pcenv.pantograph.uplift import scaled_uplift
 from pcenv.solver.modal import ModalStepper
 from pcenv.solver.reference import ReferenceStepper
 from pcenv.solver.system import CoupledSystem
+from pcenv.numerics.threads import single_blas_thread
 
 SCENARIO_SURFACE: Any = object()  # build_system's default profile: the scenario's own running surface
 
 
+@single_blas_thread
 def build_system(s: ScenarioParams, *, speed_kmh: float | None = None, uplift_scale: float | None = None,
                  catenary: CatenaryModel | None = None, profile=SCENARIO_SURFACE) -> CoupledSystem:
     """The coupled system of a scenario, in its static initial state.

@@ -20,6 +20,7 @@ from pcenv.numerics.active_set import solve_active_set
 from pcenv.numerics.linalg import SPDFactor
 from pcenv.solver.result import RawHistory
 from pcenv.solver.system import CoupledSystem, check_time_step
+from pcenv.numerics.threads import single_blas_thread
 
 
 class _ColumnCache:
@@ -58,6 +59,7 @@ class ReferenceStepper:
     command on pantograph DOFs) held constant over the step.
     """
 
+    @single_blas_thread
     def __init__(self, system: CoupledSystem, dt_s: float, alpha: float = -0.05,
                  max_active_set_iterations: int = 50):
         check_time_step(system, dt_s)
@@ -103,6 +105,7 @@ class ReferenceStepper:
         self._active0 = system.initial_dropper_active.copy()
         self.reset()
 
+    @single_blas_thread
     def reset(self, speed_kmh: float | None = None) -> None:
         """Back to the static initial state at t = 0 (at a new speed if given)."""
         sy, n = self.system, self.n
@@ -154,6 +157,7 @@ class ReferenceStepper:
         f[n_cat:] = f_p
         self.step(f)
 
+    @single_blas_thread
     def step(self, extra_force: np.ndarray | None = None) -> None:
         sy, n, nd, nc = self.system, self.n, self.nd, self.nc
         c0, c1, c2, c3, c4, c5 = self._c

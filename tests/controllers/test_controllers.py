@@ -187,7 +187,8 @@ def test_lqg_model_keeps_only_modes_the_actuator_contact_or_sensor_see(env):
     k_eq = 1.0 / (1.0 / pg.contact_stiffness_N_m + R.shape[0] / 3400.0)
     w2, phi = sla.eigh(np.asarray(pg.stiffness) + k_eq * R.T @ R, np.asarray(pg.mass))
     up = np.asarray(pg.uplift_dofs, float)
-    seen = np.max(np.abs(np.vstack([up @ phi, R @ phi, up @ phi / (up @ up)])), axis=0) > 1e-9
+    seen = np.max(np.abs(np.vstack([up @ phi, R @ phi, up @ phi / (up @ up)])), axis=0)
+    seen = seen > 1e-6 * seen.max()
     assert not seen.all()  # there are invisible modes on this pantograph
     expected = (np.sqrt(w2) / (2 * np.pi))[seen][:3]
     np.testing.assert_allclose(d.mode_hz, expected, rtol=1e-12)

@@ -109,13 +109,11 @@ def test_episodes_with_and_without_a_running_surface_profile():
             **SHORT["pcenv/PantographLite-v0"])
 
 
-def test_many_substeps_differ_only_in_the_mean_force_by_rounding():
-    """With 10 solver steps per control step numpy's vectorised sum of the single environment's
-    record depends on where the slice lies in memory: the mean force in info may differ in the
-    last bits (bounded here); everything else is equal to the bit."""
-    worst = compare("pcenv/PantographLite-v0", 3, seed=2, control_dt_s=0.01, loose=("mean_pantograph_force_N",),
-                    **SHORT["pcenv/PantographLite-v0"])
-    assert worst < 1e-14
+def test_many_substeps_are_equal_to_the_bit_too():
+    """With 10 solver steps per control step the batch takes numpy's path, and the mean force in
+    info is summed in order on both sides (numpy's own sum of a record's slice depended on where
+    the slice lay in memory, and differed in the last bits before): everything equal to the bit."""
+    assert compare("pcenv/PantographLite-v0", 3, seed=2, control_dt_s=0.01, **SHORT["pcenv/PantographLite-v0"]) == 0.0
 
 
 def test_spaces_and_the_vector_api():

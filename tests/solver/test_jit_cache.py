@@ -47,8 +47,10 @@ def test_the_kernel_stamps_the_files_it_compiles_in():
     folder = modal_kernel.run_steps._cache._cache_path
     stamp = os.path.join(folder, "modal_kernel.parts.sha256")
     import hashlib
-    from pcenv.solver.modal import contact as modal_contact, ops as modal_ops, structs as modal_structs
-    files = [modal_kernel.__file__, modal_ops.__file__, modal_contact.__file__, modal_structs.__file__]
+    from pcenv.solver.modal import contact as modal_contact, lanes as modal_lanes, ops as modal_ops
+    from pcenv.solver.modal import structs as modal_structs
+    files = [modal_kernel.__file__, modal_ops.__file__, modal_lanes.__file__, modal_contact.__file__,
+             modal_structs.__file__]
     digest = hashlib.sha256(b"".join(open(f, "rb").read() for f in files)).hexdigest()
     assert open(stamp).read() == digest
 

@@ -112,8 +112,8 @@ def run_batch(rows, n_sub, dt, hht, cfg, line, modes, pans, cols, states, works,
 
 
 flush_if_changed("modal_batch", [run_batch],
-                 [__file__, _kernel.__file__, _kernel._ops.__file__, _kernel._contact.__file__,
-                  _kernel._structs.__file__])
+                 [__file__, _kernel.__file__, _kernel._ops.__file__, _kernel._ops._lanes.__file__,
+                  _kernel._contact.__file__, _kernel._structs.__file__])
 
 
 CHUNKS_PER_THREAD = 4  # copies are handed out in up to this many chunks per thread (their costs differ) ...

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from pcenv.solver.modal.ops import FM, row_dot
+from pcenv.solver.modal.ops import FM, dot, row_dot
 
 ERR_OFF_STRIP, ERR_OFF_LINE = 4, 5
 
@@ -116,9 +116,7 @@ def geometry(j, x, q, p, use_state, line, modes, cols, ent_node, ent_type, ent_w
     if not ok:
         return 0, 0.0, e, xi, ERR_OFF_STRIP
     if use_state:
-        shift = 0.0
-        for i in range(nl):
-            shift += rows[2, i] * p[off + i]
+        shift = dot(rows[2], p[off:off + nl])
         if shift != 0.0:
             lateral -= shift
             h, ok = surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)

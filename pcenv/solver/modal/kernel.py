@@ -26,8 +26,8 @@ from pcenv.solver.modal import ops as _ops
 from pcenv.solver.modal import structs as _structs
 from pcenv.solver.jit_cache import flush_if_changed
 from pcenv.solver.modal.contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal.ops import (FM, axpy, dot, dot3, dot4, newmark, predict, predict1, predict4, project, row_dots,
-                                    row_axpy, row_dot, solve_in_place, update, update_direct, update_direct4)
+from pcenv.solver.modal.ops import (FM, axpy, dot, dot2, dot3, dot4, newmark, predict, predict1, predict4, project,
+                                    row_axpy, row_dot, row_dots, solve_in_place, update, update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
 ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_NONFINITE, ERR_SINGULAR = 1, 2, 3, 6, 7
@@ -97,8 +97,8 @@ def update_row(src, phic, phid, k0, k1):
 def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
     """Collector positions at the end of the step and their contact vectors in the state at its
     start (geometry, modal projection); friction's known forces of the step. Returns an error code."""
-    # (every field is bound once, here, as in each phase: reading fields inside the loops changed the
-    # compiled arithmetic in the last digit, docs/benchmarks.md)
+    # (every field is bound once, here, as in each phase: under the fast-math flags of before, reading
+    # fields inside the loops changed the compiled arithmetic in the last digit, docs/benchmarks.md)
     x_all, fex_m, fex_p, rows, normal, lat_c = work.x_all, work.fex_m, work.fex_p, work.rows, work.normal, work.lat_c
     ent_node, ent_type, ent_w, prow_all, n_ent, offs, phic = (work.ent_node, work.ent_type, work.ent_w,
                                                               work.prow_all, work.n_ent, work.offs, work.phic)
@@ -295,10 +295,7 @@ def select_interfaces(step, dt, cfg, modes, cols, state, work):
         act[n_i] = act_d[d]
         n_i += 1
     for j in range(nc):
-        acc = sm[j]
-        for i in range(col_n[j]):
-            acc += prow_all[j, i] * p_pred[col_off[j] + i]
-        s_pred[j] = acc
+        s_pred[j] = sm[j] + dot(prow_all[j, :col_n[j]], p_pred[col_off[j]:col_off[j] + col_n[j]])
         kap[j] = kc[j]
         sig[j] = 1.0
         o_all[j] = offs[j]
@@ -328,12 +325,7 @@ def interface_flexibility(n_i, hht, modes, pans, cols, work):
                 ypan[j, i] = 0.0
                 yvel[j, i] = 0.0
             for i in range(pblk[o, 0], pblk[o, 1]):  # the collector's own pantograph
-                a_p, a_v = 0.0, 0.0
-                for b1 in range(n):
-                    a_p += G1[i, o + b1] * prow_all[j, b1]
-                    a_v += G1[npan + i, o + b1] * prow_all[j, b1]
-                ypan[j, i] = a_p
-                yvel[j, i] = a_v
+                ypan[j, i], yvel[j, i] = dot2(prow_all[j, :n], G1[i, o:o + n], G1[npan + i, o:o + n])
         else:
             for i in range(npan):
                 ypan[j, i] = 0.0
@@ -344,9 +336,7 @@ def interface_flexibility(n_i, hht, modes, pans, cols, work):
                         ypan[j, i] += scale * Apt[o + b1, i] * r
     for i in range(nc):
         for jj in range(i, nc):
-            acc = gm[i, jj]
-            for a1 in range(col_n[i]):
-                acc += prow_all[i, a1] * ypan[jj, col_off[i] + a1]
+            acc = gm[i, jj] + dot(prow_all[i, :col_n[i]], ypan[jj, col_off[i]:col_off[i] + col_n[i]])
             for ei in range(n_ent[i]):
                 for ej in range(n_ent[jj]):
                     acc += ent_w[i, ei] * ent_w[jj, ej] * residual_entry(
@@ -591,15 +581,10 @@ def write_record(r, t1, all_supports, iters, line, modes, cols, state, work, rec
         for c in range(3):
             r_fxyz[r, j, c] = lam_c[j] * nrm_last[j, c]
         r_fxyz[r, j, 0] += mu[j] * max(lam_c[j], 0.0)
+        o, n = col_off[j], col_n[j]
         for c in range(3):
-            acc = 0.0
-            for i in range(col_n[j]):
-                acc += sensor[j, c, i] * pdd[col_off[j] + i]
-            r_acc[r, j, c] = acc
-        acc = 0.0
-        for i in range(col_n[j]):
-            acc += sensor[j, 1, i] * p[col_off[j] + i]
-        r_disp[r, j] = acc
+            r_acc[r, j, c] = dot(sensor[j, c, :n], pdd[o:o + n])
+        r_disp[r, j] = dot(sensor[j, 1, :n], p[o:o + n])
     for si in range(sup_nodes.size):
         if not all_supports:
             near = False
@@ -681,4 +666,4 @@ def run_steps(n_steps, step0, dt, speed, hht, cfg, line, modes, pans, cols, stat
 # numba keys each cached function on its own file only: an edit to the passes or the geometry the
 # step compiles in must not leave the old machine code in use (pcenv/solver/jit_cache.py)
 flush_if_changed("modal_kernel", [run_steps] + [f for f in vars(_contact).values() if hasattr(f, "_cache")],
-                 [__file__, _ops.__file__, _contact.__file__, _structs.__file__])
+                 [__file__, _ops.__file__, _ops._lanes.__file__, _contact.__file__, _structs.__file__])

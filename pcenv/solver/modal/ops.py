@@ -1,28 +1,42 @@
 """Vector passes of the modal solver's compiled step (numba): dot products over mode ranges, the
 projection of a contact vector on the modes, the predictor and update of every mode, the small
 dense solve of the interface forces. Views are indexed from 0 so that the compiler knows no index
-wraps around (and vectorises)."""
+wraps around (and vectorises the loops without sums).
+
+No fast-math: the compiled arithmetic is the source's, in its order, so the same inputs give the
+same bits whatever the context a function is compiled in (in the process, from numba's disk cache,
+in the single kernel or inlined into the batch; docs/benchmarks.md, "Fast-math and the disk
+cache"). The sums over the modes run in explicit vector lanes instead (:mod:`.lanes`): entries
+4i..4i+3 go to lanes 0..3 of one or two accumulators, added as (l0 + l1) + (l2 + l3) at the end
+(with two: the accumulators first, lane by lane), then the entries past the last whole block of four
+one by one."""
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-# Reductions may be reassociated (and vectorised); NaN and inf keep their IEEE meaning so that
-# divergence is still detected. Results are bit-identical run to run on one machine and build, for
-# a kernel compiled in the process. Known defect (session 13, AMD EPYC, AVX2/FMA): the batch kernel
-# loaded from numba's disk cache can differ in the last bit from the single one, so the native
-# vector environment equals its single environments only when compiled in the process. Without
-# reassoc, contract and arcp both agree either way, but the kernel runs 1.7 times slower
-# (docs/benchmarks.md, "Fast-math and the disk cache").
-FM = {"reassoc", "contract", "nsz", "arcp"}
+from pcenv.solver.jit_cache import flush_if_changed
+from pcenv.solver.modal import lanes as _lanes
+from pcenv.solver.modal.lanes import hsum4, load4, splat4, store4
+
+# The compiler flags of every modal kernel: no fast-math (no reassociation, no contraction into
+# fused multiply-adds, no reciprocals; NaN and inf keep their meaning, so divergence is detected).
+FM = False
 
 
 @njit(cache=True, fastmath=FM)
 def dot(a, b):
-    """Sum of a[k] b[k] over two 1-D views of equal length (indices from 0: vectorises)."""
-    acc = 0.0
-    for k in range(a.size):
+    """Sum of a[k] b[k] over two 1-D views of equal length (two accumulators of four lanes)."""
+    n = a.size
+    m = n >> 3
+    s, t = splat4(0.0), splat4(0.0)
+    for i in range(m):
+        k = 8 * i
+        s = s + load4(a, k) * load4(b, k)
+        t = t + load4(a, k + 4) * load4(b, k + 4)
+    acc = hsum4(s + t)
+    for k in range(8 * m, n):
         acc += a[k] * b[k]
     return acc
 
@@ -30,8 +44,15 @@ def dot(a, b):
 @njit(cache=True, fastmath=FM)
 def dot4(a1, b1, a2, b2, a3, b3, a4, b4):
     """a1 . b1 + a2 . b2 + a3 . b3 + a4 . b4 in one pass (views of equal length)."""
-    acc = 0.0
-    for k in range(a1.size):
+    n = a1.size
+    m = n >> 2
+    s = splat4(0.0)
+    for i in range(m):
+        k = 4 * i
+        s = s + (load4(a1, k) * load4(b1, k) + load4(a2, k) * load4(b2, k) + load4(a3, k) * load4(b3, k)
+                 + load4(a4, k) * load4(b4, k))
+    acc = hsum4(s)
+    for k in range(4 * m, n):
         acc += a1[k] * b1[k] + a2[k] * b2[k] + a3[k] * b3[k] + a4[k] * b4[k]
     return acc
 
@@ -39,40 +60,74 @@ def dot4(a1, b1, a2, b2, a3, b3, a4, b4):
 @njit(cache=True, fastmath=FM)
 def dots4(r0, r1, r2, r3, x, y, out_x, out_y, at):
     """r_i . x into out_x[at + i] and r_i . y into out_y[at + i] for four rows in one pass."""
-    sx0, sx1, sx2, sx3 = 0.0, 0.0, 0.0, 0.0
-    sy0, sy1, sy2, sy3 = 0.0, 0.0, 0.0, 0.0
-    for k in range(x.size):
+    n = x.size
+    m = n >> 2
+    z = splat4(0.0)
+    sx0, sx1, sx2, sx3, sy0, sy1, sy2, sy3 = z, z, z, z, z, z, z, z
+    for i in range(m):
+        k = 4 * i
+        a, b = load4(x, k), load4(y, k)
+        c = load4(r0, k)
+        sx0, sy0 = sx0 + c * a, sy0 + c * b
+        c = load4(r1, k)
+        sx1, sy1 = sx1 + c * a, sy1 + c * b
+        c = load4(r2, k)
+        sx2, sy2 = sx2 + c * a, sy2 + c * b
+        c = load4(r3, k)
+        sx3, sy3 = sx3 + c * a, sy3 + c * b
+    ax0, ax1, ax2, ax3 = hsum4(sx0), hsum4(sx1), hsum4(sx2), hsum4(sx3)
+    ay0, ay1, ay2, ay3 = hsum4(sy0), hsum4(sy1), hsum4(sy2), hsum4(sy3)
+    for k in range(4 * m, n):
         a, b = x[k], y[k]
-        sx0 += r0[k] * a
-        sx1 += r1[k] * a
-        sx2 += r2[k] * a
-        sx3 += r3[k] * a
-        sy0 += r0[k] * b
-        sy1 += r1[k] * b
-        sy2 += r2[k] * b
-        sy3 += r3[k] * b
-    out_x[at], out_x[at + 1], out_x[at + 2], out_x[at + 3] = sx0, sx1, sx2, sx3
-    out_y[at], out_y[at + 1], out_y[at + 2], out_y[at + 3] = sy0, sy1, sy2, sy3
+        ax0 += r0[k] * a
+        ax1 += r1[k] * a
+        ax2 += r2[k] * a
+        ax3 += r3[k] * a
+        ay0 += r0[k] * b
+        ay1 += r1[k] * b
+        ay2 += r2[k] * b
+        ay3 += r3[k] * b
+    out_x[at], out_x[at + 1], out_x[at + 2], out_x[at + 3] = ax0, ax1, ax2, ax3
+    out_y[at], out_y[at + 1], out_y[at + 2], out_y[at + 3] = ay0, ay1, ay2, ay3
 
 
 @njit(cache=True, fastmath=FM)
 def dots4x(r0, r1, r2, r3, x, out_x, at):
     """:func:`dots4` without the second vector."""
-    s0, s1, s2, s3 = 0.0, 0.0, 0.0, 0.0
-    for k in range(x.size):
+    n = x.size
+    m = n >> 2
+    z = splat4(0.0)
+    s0, s1, s2, s3 = z, z, z, z
+    for i in range(m):
+        k = 4 * i
+        a = load4(x, k)
+        s0 = s0 + load4(r0, k) * a
+        s1 = s1 + load4(r1, k) * a
+        s2 = s2 + load4(r2, k) * a
+        s3 = s3 + load4(r3, k) * a
+    a0, a1, a2, a3 = hsum4(s0), hsum4(s1), hsum4(s2), hsum4(s3)
+    for k in range(4 * m, n):
         a = x[k]
-        s0 += r0[k] * a
-        s1 += r1[k] * a
-        s2 += r2[k] * a
-        s3 += r3[k] * a
-    out_x[at], out_x[at + 1], out_x[at + 2], out_x[at + 3] = s0, s1, s2, s3
+        a0 += r0[k] * a
+        a1 += r1[k] * a
+        a2 += r2[k] * a
+        a3 += r3[k] * a
+    out_x[at], out_x[at + 1], out_x[at + 2], out_x[at + 3] = a0, a1, a2, a3
 
 
 @njit(cache=True, fastmath=FM)
 def dot2(r, x, y):
     """(r . x, r . y) in one pass."""
-    sx, sy = 0.0, 0.0
-    for k in range(x.size):
+    n = x.size
+    m = n >> 2
+    s, t = splat4(0.0), splat4(0.0)
+    for i in range(m):
+        k = 4 * i
+        c = load4(r, k)
+        s = s + c * load4(x, k)
+        t = t + c * load4(y, k)
+    sx, sy = hsum4(s), hsum4(t)
+    for k in range(4 * m, n):
         sx += r[k] * x[k]
         sy += r[k] * y[k]
     return sx, sy
@@ -112,8 +167,15 @@ def axpy(alpha, x, y):
 
 @njit(cache=True, fastmath=FM)
 def dot3(a, b, c):
-    acc = 0.0
-    for k in range(a.size):
+    """Sum of a[k] b[k] c[k]."""
+    n = a.size
+    m = n >> 2
+    s = splat4(0.0)
+    for i in range(m):
+        k = 4 * i
+        s = s + load4(a, k) * load4(b, k) * load4(c, k)
+    acc = hsum4(s)
+    for k in range(4 * m, n):
         acc += a[k] * b[k] * c[k]
     return acc
 
@@ -246,14 +308,38 @@ def _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred):
     return C0[k] * q[k] + C1[k] * qd[k] + C2[k] * fnl[k]
 
 
+@njit(cache=True, fastmath=FM, inline="always")
+def _pred4(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred):
+    """:func:`_pred_one` for modes k..k+3 at once (same arithmetic, lane by lane); returns them."""
+    if scheme == 0:
+        qp = (load4(C0, k) * load4(q, k) + load4(C1, k) * load4(qd, k) + load4(C4, k) * load4(qdd, k)
+              + load4(C2, k) * load4(fnl, k))
+    else:
+        x, v, f = load4(q, k), load4(qd, k), load4(fnl, k)
+        qp = load4(C0, k) * x + load4(C1, k) * v + load4(C2, k) * f
+        store4(v_pred, k, load4(C4, k) * x + load4(C5, k) * v + load4(C6, k) * f)
+    store4(q_pred, k, qp)
+    return qp
+
+
 @njit(cache=True, fastmath=FM)
 def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, sm, gm):
     """Predictor of a range of modes (1-D views of the coefficient rows and the state), fused
     with what the interfaces need from it: adds phic_j . q_pred to sm[j] and
     sum phic_i phic_j gain to gm[i, j] for one or two collectors (ph1 = ph0 when one; nothing
     is added for more, where the caller sums; the kernel takes :func:`predict1` for one)."""
-    s0, s1, g00, g01, g11 = 0.0, 0.0, 0.0, 0.0, 0.0
-    for k in range(q.size):
+    n = q.size
+    m = n >> 2
+    z = splat4(0.0)
+    v0, v1, w00, w01, w11 = z, z, z, z, z
+    for i in range(m):
+        k = 4 * i
+        qp = _pred4(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred)
+        a, b, g = load4(ph0, k), load4(ph1, k), load4(C3, k)
+        v0, v1 = v0 + a * qp, v1 + b * qp
+        w00, w01, w11 = w00 + a * a * g, w01 + a * b * g, w11 + b * b * g
+    s0, s1, g00, g01, g11 = hsum4(v0), hsum4(v1), hsum4(w00), hsum4(w01), hsum4(w11)
+    for k in range(4 * m, n):
         qp = _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred)
         q_pred[k] = qp
         a, b, g = ph0[k], ph1[k], C3[k]
@@ -275,16 +361,18 @@ def predict(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_p
 @njit(cache=True, fastmath=FM)
 def predict1(scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, sm, gm):
     """:func:`predict` for one collector (a third of the sums, one row fewer to read)."""
-    s0, g00 = 0.0, 0.0
-    for k in range(q.size):
-        # the state is read into locals first: v_pred might alias it, which would make the compiler
-        # read it again after the store (with the four-collector sums this costs more than it saves)
-        x, v, f = q[k], qd[k], fnl[k]
-        if scheme == 0:
-            qp = C0[k] * x + C1[k] * v + C4[k] * qdd[k] + C2[k] * f
-        else:
-            v_pred[k] = C4[k] * x + C5[k] * v + C6[k] * f
-            qp = C0[k] * x + C1[k] * v + C2[k] * f
+    n = q.size
+    m = n >> 2
+    v0, w00 = splat4(0.0), splat4(0.0)
+    for i in range(m):
+        k = 4 * i
+        qp = _pred4(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred)
+        a = load4(ph0, k)
+        v0 = v0 + a * qp
+        w00 = w00 + a * a * load4(C3, k)
+    s0, g00 = hsum4(v0), hsum4(w00)
+    for k in range(4 * m, n):
+        qp = _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred)
         q_pred[k] = qp
         a = ph0[k]
         s0 += a * qp
@@ -297,9 +385,25 @@ def predict1(scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred
 def predict4(nc, scheme, C0, C1, C2, C3, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred, ph0, ph1, ph2, ph3, sm, gm):
     """:func:`predict` for three or four collectors (two pantographs of two strips; ph3 = ph2
     when three)."""
-    s0, s1, s2, s3 = 0.0, 0.0, 0.0, 0.0
-    g00, g01, g02, g03, g11, g12, g13, g22, g23, g33 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    for k in range(q.size):
+    n = q.size
+    m = n >> 2
+    z = splat4(0.0)
+    v0, v1, v2, v3 = z, z, z, z
+    w00, w01, w02, w03, w11, w12, w13, w22, w23, w33 = z, z, z, z, z, z, z, z, z, z
+    for i in range(m):
+        k = 4 * i
+        qp = _pred4(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, q_pred, v_pred)
+        a, b, c, d, g = load4(ph0, k), load4(ph1, k), load4(ph2, k), load4(ph3, k), load4(C3, k)
+        v0, v1, v2, v3 = v0 + a * qp, v1 + b * qp, v2 + c * qp, v3 + d * qp
+        ag, bg, cg = a * g, b * g, c * g
+        w00, w01, w02, w03 = w00 + a * ag, w01 + b * ag, w02 + c * ag, w03 + d * ag
+        w11, w12, w13 = w11 + b * bg, w12 + c * bg, w13 + d * bg
+        w22, w23, w33 = w22 + c * cg, w23 + d * cg, w33 + d * d * g
+    s0, s1, s2, s3 = hsum4(v0), hsum4(v1), hsum4(v2), hsum4(v3)
+    g00, g01, g02, g03 = hsum4(w00), hsum4(w01), hsum4(w02), hsum4(w03)
+    g11, g12, g13 = hsum4(w11), hsum4(w12), hsum4(w13)
+    g22, g23, g33 = hsum4(w22), hsum4(w23), hsum4(w33)
+    for k in range(4 * m, n):
         qp = _pred_one(k, scheme, C0, C1, C2, C4, C5, C6, q, qd, qdd, fnl, v_pred)
         q_pred[k] = qp
         a, b, c, d = ph0[k], ph1[k], ph2[k], ph3[k]
@@ -340,12 +444,41 @@ def _update_one(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c
     return q1
 
 
+@njit(cache=True, fastmath=FM, inline="always")
+def _update4(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c):
+    """:func:`_update_one` for modes k..k+3 at once (r: their shares; c: the six Newmark constants,
+    each in four lanes); returns the new displacements."""
+    q1 = load4(q_pred, k) - load4(C3, k) * r
+    if scheme == 0:
+        dx = q1 - load4(q, k)
+        vk, ak = load4(qd, k), load4(qdd, k)
+        store4(qd, k, c[1] * dx + c[4] * vk + c[5] * ak)
+        store4(qdd, k, c[0] * dx - c[2] * vk - c[3] * ak)
+    else:
+        store4(qd, k, load4(v_pred, k) - load4(C7, k) * r)
+    store4(q, k, q1)
+    store4(fnl, k, -r)
+    return q1
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def _splat6(c0, c1, c2, c3, c4, c5):
+    return splat4(c0), splat4(c1), splat4(c2), splat4(c3), splat4(c4), splat4(c5)
+
+
 @njit(cache=True, fastmath=FM)
 def update(scheme, C3, C7, q_pred, v_pred, rhs, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
     """End of the step for a range of modes: each takes its share ``rhs`` of the interface
     forces; returns the sum of the new displacements (non-finite if any is)."""
-    tot = 0.0
-    for k in range(q.size):
+    n = q.size
+    m = n >> 2
+    c = _splat6(c0, c1, c2, c3, c4, c5)
+    tot4 = splat4(0.0)
+    for i in range(m):
+        k = 4 * i
+        tot4 = tot4 + _update4(k, scheme, load4(rhs, k), C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c)
+    tot = hsum4(tot4)
+    for k in range(4 * m, n):
         tot += _update_one(k, scheme, rhs[k], C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5)
     return tot
 
@@ -354,8 +487,17 @@ def update(scheme, C3, C7, q_pred, v_pred, rhs, q, qd, qdd, fnl, c0, c1, c2, c3,
 def update_direct(scheme, C3, C7, q_pred, v_pred, ph0, ph1, l0, l1, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5):
     """:func:`update` for contact forces alone (one or two collectors, no dropper force): each
     mode's share ``l0 ph0 + l1 ph1`` is formed on the fly instead of in an array first."""
-    tot = 0.0
-    for k in range(q.size):
+    n = q.size
+    m = n >> 2
+    c = _splat6(c0, c1, c2, c3, c4, c5)
+    L0, L1 = splat4(l0), splat4(l1)
+    tot4 = splat4(0.0)
+    for i in range(m):
+        k = 4 * i
+        r = L0 * load4(ph0, k) + L1 * load4(ph1, k)
+        tot4 = tot4 + _update4(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c)
+    tot = hsum4(tot4)
+    for k in range(4 * m, n):
         r = l0 * ph0[k] + l1 * ph1[k]
         tot += _update_one(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5)
     return tot
@@ -365,8 +507,21 @@ def update_direct(scheme, C3, C7, q_pred, v_pred, ph0, ph1, l0, l1, q, qd, qdd, 
 def update_direct4(scheme, C3, C7, q_pred, v_pred, ph0, ph1, ph2, ph3, l0, l1, l2, l3, q, qd, qdd, fnl,
                    c0, c1, c2, c3, c4, c5):
     """:func:`update_direct` for three or four collectors (l3 = 0 when three)."""
-    tot = 0.0
-    for k in range(q.size):
+    n = q.size
+    m = n >> 2
+    c = _splat6(c0, c1, c2, c3, c4, c5)
+    L0, L1, L2, L3 = splat4(l0), splat4(l1), splat4(l2), splat4(l3)
+    tot4 = splat4(0.0)
+    for i in range(m):
+        k = 4 * i
+        r = L0 * load4(ph0, k) + L1 * load4(ph1, k) + L2 * load4(ph2, k) + L3 * load4(ph3, k)
+        tot4 = tot4 + _update4(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c)
+    tot = hsum4(tot4)
+    for k in range(4 * m, n):
         r = l0 * ph0[k] + l1 * ph1[k] + l2 * ph2[k] + l3 * ph3[k]
         tot += _update_one(k, scheme, r, C3, C7, q_pred, v_pred, q, qd, qdd, fnl, c0, c1, c2, c3, c4, c5)
     return tot
+
+
+# numba keys each cached function on its own file: the lanes compiled into these are another
+flush_if_changed("modal_ops", [f for f in list(globals().values()) if hasattr(f, "_cache")], [__file__, _lanes.__file__])

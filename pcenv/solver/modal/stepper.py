@@ -45,6 +45,7 @@ from pcenv.solver.modal.structs import (Collectors, Hht, Line, Modes, Pantograph
 from pcenv.solver.modal.surface import surface_table
 from pcenv.solver.result import RawHistory
 from pcenv.solver.system import CoupledSystem, check_time_step
+from pcenv.numerics.threads import single_blas_thread
 
 PROFILE_STEP_M = 5.0e-3
 CHECK_EVERY = 1  # steps between checks of a dropper outside the window
@@ -62,6 +63,7 @@ _ERRORS = {
 }
 
 
+@single_blas_thread
 def modal_model_for(system: CoupledSystem, cutoff_hz: float, residual: bool = True,
                     residual_reach_m: float = 2.0, cache: bool = True,
                     lateral_cutoff_hz: float | None = None) -> tuple[CatenaryModalModel, bool, float]:
@@ -99,6 +101,7 @@ class ModalStepper:
     ``a``, ``lam_c``). ``u``, ``v``, ``a`` are views: the pantographs' DOFs and the contact
     wire's DOFs can be read (from the modes); other catenary DOFs read as NaN."""
 
+    @single_blas_thread
     def __init__(self, system: CoupledSystem, dt_s: float, alpha: float = -0.05, *, cutoff_hz: float = 250.0,
                  lateral_cutoff_hz: float | None = 100.0, residual: bool = True, residual_reach_m: float = 2.0,
                  dropper_window_m: float = 20.0, scheme: str = "exact",
@@ -310,6 +313,7 @@ class ModalStepper:
         self.reset()
 
     # ------------------------------------------------------------------ state
+    @single_blas_thread
     def reset(self, speed_kmh: float | None = None) -> None:
         """Back to the static initial state at t = 0 (at a new speed if given)."""
         sy = self.system

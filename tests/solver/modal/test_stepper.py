@@ -207,8 +207,10 @@ def test_a_non_finite_state_stops_with_step_and_time():
 
 @pytest.mark.parametrize("scenario, scheme", [("en50318", "exact"), ("en50318", "hht"), ("seed-350-hybrid", "exact")])
 def test_pure_python_path_gives_the_compiled_result(tmp_path, scenario, scheme):
-    """NUMBA_DISABLE_JIT=1 runs the same kernel as Python: the results agree to round-off (both step
-    rules; the seed line adds the 3D wire, two collectors on hybrid strips, friction, blocks at rest)."""
+    """NUMBA_DISABLE_JIT=1 runs the same kernel as Python: the results agree to the bit (both step
+    rules; the seed line adds the 3D wire, two collectors on hybrid strips, friction, blocks at rest).
+    The kernel is compiled without fast-math and its sums are in explicit lanes (pcenv/solver/modal/
+    lanes.py), so Python's IEEE arithmetic in the same order gives the same numbers."""
     code = (
         "import json, sys; from pcenv.config.bundled import load_scenario;"
         "from pcenv.simulation import build_system; from pcenv.solver.modal import integrate_modal;"
@@ -227,7 +229,7 @@ def test_pure_python_path_gives_the_compiled_result(tmp_path, scenario, scheme):
         assert r.returncode == 0, r.stderr[-2000:]
         out[jit] = np.array(json.loads(r.stdout.strip().splitlines()[-1]))
     assert out["0"].size == 51
-    assert np.allclose(out["0"], out["1"], rtol=1e-9, atol=1e-9)
+    assert np.array_equal(out["0"], out["1"])
 
 
 def test_modal_agrees_with_two_rigid_pantographs_and_irregularities():
