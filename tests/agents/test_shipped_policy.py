@@ -14,6 +14,7 @@ PLAIN_SAC = POLICIES / "pantograph-v0-head-sac-seed0" / "final_model.zip"
 DOUBLE = POLICIES / "doublepantograph-v0-head-residual-sac" / "seed0" / "final_model.zip"
 PPO = POLICIES / "pantograph-v0-head-residual-ppo" / "seed0" / "final_model.zip"
 PPO_256 = POLICIES / "pantograph-v0-head-residual-ppo-net256" / "seed0" / "final_model.zip"
+PPO_LIN = POLICIES / "pantograph-v0-head-residual-ppo-lin" / "seed0" / "final_model.zip"
 
 
 def _rows(res, name):
@@ -51,10 +52,10 @@ def test_shipped_double_pantograph_policy_cuts_both_pantographs_std_by_a_fifth_a
         assert abs(row["mean_N"] / passive["mean_N"] - 1.0) <= 0.05, (row["mean_N"], passive["mean_N"])
 
 
-@pytest.mark.parametrize("policy", [PPO, PPO_256], ids=["ppo", "ppo-net256"])
+@pytest.mark.parametrize("policy", [PPO, PPO_256, PPO_LIN], ids=["ppo", "ppo-net256", "ppo-lin"])
 def test_shipped_ppo_policy_beats_its_controller_at_350_kmh(policy):
     """The residual PPO policies (trained on 16 copies of the native vector environment; networks
-    [128, 128] and [256, 256]): at least 20 % below passive's std and below the feedforward's alone on
+    [128, 128] and [256, 256], and [256, 256] with a linear learning rate): at least 20 % below passive's std and below the feedforward's alone on
     the same two held-out episodes, the mean force within 5 % of passive's."""
     res = evaluate(None, [str(policy), "repetitive"], speeds_kmh=(350.0,), episodes=2, progress=False)
     assert res["env"] == "pcenv/Pantograph-v0" and res["env_kwargs"]["actuator"]["location"] == "head"
