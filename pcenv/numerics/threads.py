@@ -14,7 +14,7 @@ from __future__ import annotations
 import functools
 import threading
 
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 
 def single_blas_thread(fn):
@@ -26,7 +26,7 @@ def single_blas_thread(fn):
             return fn(*args, **kwargs)
         _LOCAL.depth = 1
         try:
-            with threadpool_limits(limits=1, user_api="blas"):
+            with _controller().limit(limits=1, user_api="blas"):
                 return fn(*args, **kwargs)
         finally:
             _LOCAL.depth = 0
@@ -34,4 +34,15 @@ def single_blas_thread(fn):
     return wrapper
 
 
+def _controller() -> ThreadpoolController:
+    """The BLAS libraries loaded at the first call (numpy's and scipy's). Finding them takes about a millisecond, limiting them then about
+    20 us, so the search is done once."""
+    if _CONTROLLER[0] is None:
+        import scipy.linalg  # noqa: F401  (loads scipy's own BLAS, should nothing have yet)
+
+        _CONTROLLER[0] = ThreadpoolController()
+    return _CONTROLLER[0]
+
+
+_CONTROLLER: list = [None]
 _LOCAL = threading.local()  # whether this thread is inside a limit already (the limit itself is process-wide)
