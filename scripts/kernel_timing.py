@@ -8,8 +8,8 @@ the pantographs and the contact forces) so that two trees can be checked for the
     OPENBLAS_NUM_THREADS=1 PYTHONPATH=TREE .venv/bin/python scripts/kernel_timing.py [REPEATS]
 
 Run it for A and B alternately, two or three rounds, on a machine that is otherwise quiet (or with
-the same load for both); compare the best of each. The digests depend on the BLAS thread count only
-through code before this session's fix (pcenv/numerics/threads.py)."""
+the same load for both); compare the best of each. Before b6ebfbc the digests also depended on the
+BLAS thread count (pcenv/numerics/threads.py), hence the variable above."""
 
 from __future__ import annotations
 

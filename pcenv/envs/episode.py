@@ -79,16 +79,6 @@ class Episode:
 
 
 
-def mean_in_order(a: np.ndarray, axis: int = 0) -> np.ndarray:
-    """Mean over ``axis``, its entries added one after the other (as the compiled batch adds them).
-    numpy's own sum pairs the terms from eight of them on, in an order that depends on where the
-    array lies in memory; this one gives the same bits for any slice of a record."""
-    a = np.moveaxis(np.asarray(a, dtype=float), axis, 0)
-    acc = a[0].copy()
-    for row in a[1:]:
-        acc += row
-    return acc / len(a)
-
 def positions_m(speed_m_s: float, t_s, start_m: float, offsets_m) -> list:
     """Each pantograph's position along the line at the times ``t_s`` (the one formula)."""
     return [start_m - off + speed_m_s * t_s for off in offsets_m]

@@ -21,7 +21,8 @@ from pcenv.config.loader import ArgumentError, from_dict, lenient_float, to_dict
 from pcenv.config.schema import CatenaryParams, ScenarioParams
 from pcenv.envs import _docs
 from pcenv.envs.actuator import Actuator, action_to_command_N
-from pcenv.envs.episode import Episode, mean_in_order
+from pcenv.envs.batch_jit import mean_over_steps
+from pcenv.envs.episode import Episode
 from pcenv.envs.params import EnvParams
 from pcenv.envs.presets import load_presets
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
@@ -44,6 +45,14 @@ _LAYOUTS = {
     ("seed", 17, 50.0, (0.0, 200.0)): (225.0, (300.0, 600.0)),
 }
 
+
+def _mean_of_steps(F: np.ndarray) -> np.ndarray:
+    """Mean of a control step's solver-step totals (n_sub, n_p), the steps added in order: the
+    vector environment's own :func:`~pcenv.envs.batch_jit.mean_over_steps` (numpy's sum pairs the
+    terms from eight on, in an order that depends on where the slice lies in memory)."""
+    out = np.empty((1, F.shape[1]))
+    mean_over_steps(F[None], out)
+    return out[0]
 
 def _short(value, limit: int = 80) -> str:
     """repr of a value, cut to ``limit`` characters (for error messages)."""
@@ -609,7 +618,7 @@ class PantographEnv(gym.Env):
             ep.ft_hist[1:] = ep.ft_hist[:-1].copy()
             ep.ft_hist[0] = meas["force_N"]
         info = {**self._state_info(ep, true), "command_force_N": cmd.copy(),
-                "mean_pantograph_force_N": mean_in_order(F_pan) if i1 > i0 else ep.rec_F[i1 - 1].copy(),
+                "mean_pantograph_force_N": _mean_of_steps(F_pan) if i1 > i0 else ep.rec_F[i1 - 1].copy(),
                 "target_force_N": ep.target_N, "speed_kmh": ep.speed_kmh}
         for name in REWARD_TERMS:
             info[f"reward_{name}"] = terms[name]

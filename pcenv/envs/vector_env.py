@@ -34,7 +34,7 @@ from pcenv.config.loader import ArgumentError
 from pcenv.envs.actuator import action_to_command_N
 from pcenv.envs.batch import BatchActuator, BatchSensing, NoiseStreams, reward_terms_batch, total_reward_batch
 from pcenv.envs.batch_jit import SEQUENTIAL_MAX, mean_over_steps, record, reward
-from pcenv.envs.episode import episode_metrics, mean_in_order, positions_m
+from pcenv.envs.episode import episode_metrics, positions_m
 from pcenv.envs.pantograph_env import DoublePantographEnv, PantographEnv, PantographLiteEnv, _short
 from pcenv.envs.reward import REWARD_TERMS, SIGMA_SHARE, reward_terms
 from pcenv.solver.modal import ModalStepper
@@ -460,13 +460,17 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         # info, vector format
         fc = true["contact_N"].reshape(n, n_p, nc)
         mean_F = np.empty((n, n_p))
-        if fast:
-            mean_over_steps(F, mean_F)
-        elif full.size:  # (each copy's rows added in order, as the single environment's)
-            mean_F[mine] = mean_in_order(F if all_ok else F[ok], axis=1)
+        if full.size:  # each copy's steps added in order, as the single environment's
+            part = mean_F if all_ok else np.empty((full.size, n_p))
+            mean_over_steps(F if all_ok else F[ok], part)
+            if not all_ok:
+                mean_F[ok] = part
         for k in (np.flatnonzero(~ok).tolist() if not all_ok else ()):
             b, j0, j1 = int(rows[k]), int(i0[k]), int(i0[k] + done_sub[k])
-            mean_F[k] = mean_in_order(self._rec_F[b, j0:j1]) if j1 > j0 else self._rec_F[b, j1 - 1].copy()
+            if j1 > j0:
+                mean_over_steps(self._rec_F[b, j0:j1][None], mean_F[k:k + 1])
+            else:
+                mean_F[k] = self._rec_F[b, j1 - 1]
         values = {"t_s": t_now, "position_m": x, "contact_force_N": fc, "pantograph_force_N": fc.sum(axis=2),
                   "actuator_force_N": true["actuator_N"], "command_force_N": cmd[sel],
                   "mean_pantograph_force_N": mean_F, "target_force_N": self._target[sel],

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from pcenv.solver.modal import ops
+from tests.solver.modal.test_kernel import SEED_QUICK
 
 SIZES = (0, 1, 3, 4, 7, 8, 9, 31, 37)
 
@@ -134,9 +135,6 @@ def test_predictor_and_update_equal_the_scalar_formulas_with_lane_sums(scheme, n
     assert tot == _ref_lane_sum(x1)
 
 
-_QUICK_SEED = ["catenary.mesh.element_length_m=0.5", "end_m=260", "section_m=[100, 250]"]
-
-
 def _digests():
     """Digests of 300 modal steps and 30 reference steps on a short seed line."""
     from pcenv.config.bundled import load_scenario
@@ -144,11 +142,11 @@ def _digests():
     from pcenv.solver.build import make_stepper
     from pcenv.solver.modal import ModalStepper
 
-    s = load_scenario("seed-350-hybrid", _QUICK_SEED)
+    s = load_scenario("seed-350-hybrid", SEED_QUICK)
     st = ModalStepper(build_system(s), s.solver.dt_s)
     st.run(300)
     modal = hashlib.sha256(st._st.q.tobytes() + st._st.p.tobytes() + st.lam_c.tobytes()).hexdigest()
-    s = load_scenario("seed-350-hybrid", _QUICK_SEED + ["solver.kind=reference", "solver.dt_s=0.001"])
+    s = load_scenario("seed-350-hybrid", SEED_QUICK + ["solver.kind=reference", "solver.dt_s=0.001"])
     ref = make_stepper(build_system(s), s.solver)
     for _ in range(30):
         ref.step()
