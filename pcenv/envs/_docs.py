@@ -12,6 +12,8 @@ ARGUMENTS = {
                         "on the DSA380 frame) or `hybrid` (two flexible strips on the DSA380 frame; ValueError "
                         "where that model is missing)",
     "speed_kmh": "train speed (km/h), or a (lo, hi) range sampled uniformly per episode",
+    "speed_weights": "None (uniform draws), or relative weights of equal bins of the speed_kmh range: "
+                     "e.g. [1, 2, 2, 1, 1, 2] over (250, 400) draws 275-325 and 375-400 km/h twice as often (no effect on a single speed, as in evaluation)",
     "n_pantographs": "pantographs on the train (one action each)",
     "spacing_m": "distance between neighbouring pantographs (m)",
     "n_spans": "spans of the line; None: the catenary's own (an override `catenary.n_spans=...` still wins)",

@@ -164,7 +164,7 @@ class PantographEnv(gym.Env):
                  tension_scale_levels=None, sensor_noise_std=None, sensor_noise_scale=1.0,
                  sensor_cutoff_hz=None, history_len=5, action_history_len=3, actuator=None,
                  reward_weights=None, target_force_N=None, reward_cutoff_hz=None, observation="measured",
-                 overrides=(), max_cached_systems=4, stepper_factory=None, render_mode=None):
+                 overrides=(), max_cached_systems=4, speed_weights=None, stepper_factory=None, render_mode=None):
         arguments = locals()  # (first: the arguments as given)
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -178,6 +178,7 @@ class PantographEnv(gym.Env):
         self.spacing_m = p.spacing_m
         offsets = tuple(i * self.spacing_m for i in range(self.n_pantographs))
         self.speed_range_kmh = p.speed_kmh
+        self.speed_weights = p.speed_weights
         self.uplift_scale_range = p.uplift_scale
         self.tension_scale_range = p.tension_scale
         self.tension_scale_levels = p.tension_scale_levels
@@ -489,8 +490,25 @@ class PantographEnv(gym.Env):
     def _sample(self, lo: float, hi: float) -> float:
         return float(self.np_random.uniform(lo, hi)) if hi > lo else lo
 
+    def _speed_draw(self) -> float:
+        """The episode's speed: uniform over the range, or with ``speed_weights`` piecewise uniform
+        over its equal bins (one uniform number mapped through the inverse distribution, so the
+        draws after it come from the same stream either way)."""
+        lo, hi = self.speed_range_kmh
+        if self.speed_weights is None or not hi > lo:
+            return self._sample(lo, hi)
+        w = np.asarray(self.speed_weights, dtype=float)
+        cdf = np.concatenate(([0.0], np.cumsum(w) / w.sum()))
+        u = float(self.np_random.uniform(0.0, 1.0))
+        k = min(int(np.searchsorted(cdf, u, side="right")) - 1, w.size - 1)
+        while w[k] == 0.0:  # (u on the edge of an empty bin)
+            k += 1
+        share = (u - cdf[k]) / (cdf[k + 1] - cdf[k])
+        width = (hi - lo) / w.size
+        return float(min(hi, lo + (k + min(max(share, 0.0), 1.0)) * width))
+
     def _begin(self, opts: dict):
-        v = self._sample(*self.speed_range_kmh)
+        v = self._speed_draw()
         up = self._sample(*self.uplift_scale_range)
         t = self._sample(*self.tension_scale_range)
         if self.tension_scale_levels is not None and self.tension_scale_range[1] > self.tension_scale_range[0]:

@@ -49,6 +49,27 @@ def _section(value):
     return tuple(value) if isinstance(value, (list, tuple, np.ndarray)) else value
 
 
+def _weights_of_bins(value):
+    """None (uniform draws) or the relative weights of equal bins of the speed range."""
+    if value is None:
+        return None
+    if not isinstance(value, (list, tuple, np.ndarray)) or len(value) == 0:
+        raise ArgumentError("speed_weights", value, "must be None or a non-empty list of weights >= 0 with a "
+                                                    "positive sum, one per equal bin of the speed_kmh range")
+    out = []
+    for w in value:
+        try:
+            x = float(w)
+        except (TypeError, ValueError):
+            x = float("nan")
+        if isinstance(w, bool) or not (x >= 0.0 and np.isfinite(x)):
+            raise ArgumentError("speed_weights", list(value), f"weight {w!r} must be a finite number >= 0")
+        out.append(x)
+    if sum(out) <= 0.0:
+        raise ArgumentError("speed_weights", list(value), "must have a positive sum")
+    return tuple(out)
+
+
 def _overrides(value) -> tuple:
     """The scenario overrides: None or a list of "dotted.key=value" strings, none of the keys the
     environment sets itself."""
@@ -97,6 +118,7 @@ class EnvParams:
     spacing_m: float = _number(200.0, "must be a distance > 0 m", gt=0.0)
     n_spans: int | None = _integer(None, 1)
     speed_kmh: tuple[float, float] = _range(350.0, "km/h")
+    speed_weights: tuple[float, ...] | None = _arg(None, parse=_weights_of_bins, lenient=False)
     uplift_scale: tuple[float, float] = _range(1.0, "")
     tension_scale: tuple[float, float] = _range(1.0, "")
     tension_scale_levels: int | None = _integer(None, 2)

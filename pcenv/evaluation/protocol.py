@@ -51,7 +51,7 @@ TEST_SEED = 1_000_000
 EVAL_SEED = 500_000
 DEFAULT_EPISODES = 3
 # arguments that randomise training episodes: the protocol sets these itself
-RANDOMISATION_KWARGS = ("speed_kmh", "uplift_scale", "tension_scale", "tension_scale_levels", "surface_irregularity")
+RANDOMISATION_KWARGS = ("speed_kmh", "speed_weights", "uplift_scale", "tension_scale", "tension_scale_levels", "surface_irregularity")
 # arguments that define what a policy sees and acts on: a policy is refused where these differ
 STRUCTURAL_KWARGS = ("catenary", "pantograph_model", "n_pantographs", "spacing_m", "n_spans", "control_dt_s", "dt_s",
                      "history_len", "action_history_len", "actuator", "observation", "sensor_cutoff_hz",

@@ -59,6 +59,7 @@ BAD = {
     "spacing_m": ("far", "spacing_m='far': must be a distance > 0 m"),
     "n_spans": (2.5, "n_spans=2.5: must be an integer >= 1"),
     "speed_kmh": ([300.0, 200.0], "speed_kmh=[300.0, 200.0]: must be a number > 0 km/h or a pair (lo, hi)"),
+    "speed_weights": ([1, -1], "speed_weights=[1, -1]: weight -1 must be a finite number >= 0"),
     "uplift_scale": ((1.0, -2), "uplift_scale=-2: must be a number > 0  or a pair"),
     "tension_scale": ((1.0, 1.1, 1.2), "tension_scale=(1.0, 1.1, 1.2): must be a number > 0  or a pair"),
     "tension_scale_levels": (1, "tension_scale_levels=1: must be an integer >= 2"),
