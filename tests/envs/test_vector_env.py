@@ -109,6 +109,26 @@ def test_episodes_with_and_without_a_running_surface_profile():
             **SHORT["pcenv/PantographLite-v0"])
 
 
+def test_the_surface_table_takes_memory_only_when_an_episode_has_one():
+    """Without a running-surface profile the batch holds no table; the first episode with one
+    widens it to the line's grid (5 mm over the whole line: 8 bytes a point per copy)."""
+    venv = make_vec("pcenv/PantographLite-v0", 2, **SHORT["pcenv/PantographLite-v0"])
+    venv.reset(seed=0)
+    (batch,) = venv.unwrapped._batch.batches.values()
+    assert batch.copies.profile_m.shape == (2, 0)
+    plain = venv.unwrapped.nbytes
+    venv.close()
+    venv = make_vec("pcenv/PantographLite-v0", 2, surface_irregularity=dict(n_bumps=1, bump_height_m=0.005),
+                    **SHORT["pcenv/PantographLite-v0"])
+    venv.reset(seed=0)
+    (batch,) = venv.unwrapped._batch.batches.values()
+    n_grid = batch.copies.profile_m.shape[1]
+    assert n_grid == batch._full_grid and n_grid > 1000
+    assert venv.unwrapped.nbytes == plain + 2 * n_grid * 8
+    assert np.all(batch.copies.profile_n > 0)
+    venv.close()
+
+
 def test_many_substeps_are_equal_to_the_bit_too():
     """With 10 solver steps per control step the batch takes numpy's path, and the mean force in
     info is summed in order on both sides (numpy's own sum of a record's slice depended on where

@@ -177,11 +177,13 @@ class ModalBatch:
         self.states = _stack(st._st, self.n)
         self.works = _stack(st._wk, self.n)
         npan, nc = st._no_extra.size, st._st.lam_c.size
-        # room for the running-surface table of any episode (the stepper's grid over the whole line)
+        # room for the prototype's running-surface table; :meth:`load` widens it to the stepper's
+        # grid over the whole line (any episode's table) the first time a longer one comes
         x = st.system.catenary.geo.x_m
         dx = st._cat.profile_dx_m
-        n_grid = max(st._cat.profile_m.size, np.arange(x[0], x[-1] + dx, dx).size)
-        self.copies = Copies(np.zeros(self.n), np.zeros(self.n, dtype=np.int64), np.zeros((self.n, n_grid)),
+        self._full_grid = max(st._cat.profile_m.size, np.arange(x[0], x[-1] + dx, dx).size)
+        self.copies = Copies(np.zeros(self.n), np.zeros(self.n, dtype=np.int64),
+                             np.zeros((self.n, st._cat.profile_m.size)),
                              np.zeros(self.n, dtype=np.int64), np.zeros((self.n, npan)), np.zeros((self.n, nc)))
         self.out = _outputs(self.n, self.n_sub, nc, npan) if out is None else out
         self.f_extra = np.zeros((self.n, self.n_sub, npan)) if f_extra is None else f_extra
@@ -208,7 +210,12 @@ class ModalBatch:
         c.step[b] = st.step_index
         prof = st._cat.profile_m
         if prof.size > c.profile_m.shape[1]:
-            raise ValueError(f"ModalBatch.load: a profile of {prof.size} points; the batch holds {c.profile_m.shape[1]}")
+            if prof.size > self._full_grid:
+                raise ValueError(f"ModalBatch.load: a profile of {prof.size} points; the line's grid has "
+                                 f"{self._full_grid}")
+            wider = np.zeros((self.n, self._full_grid))
+            wider[:, :c.profile_m.shape[1]] = c.profile_m
+            self.copies = c = c._replace(profile_m=wider)
         c.profile_m[b, :prof.size] = prof
         c.profile_n[b] = prof.size
         c.f_const[b] = st._pan.f_const
