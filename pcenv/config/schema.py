@@ -217,7 +217,7 @@ class RigidPantographParams:
     aero: AeroParams = AeroParams()
     contact_stiffness_N_m: float = field(default=50000.0, metadata=_pos("N/m"))
     friction_coefficient: float = field(default=0.0, metadata={"ge": 0.0, "le": 1.0})  # strip on wire, sliding
-    # the contact force's direction: vertical, or normal to the rolled strip (reference solver only, for now)
+    # the contact force's direction: vertical, or normal to the rolled strip (both solvers)
     contact_normal: Literal["undeformed", "deformed"] = "undeformed"
     kind: Literal["rigid"] = "rigid"
     source: str = ""
@@ -252,7 +252,7 @@ class HybridPantographParams:
     contact_stiffness_N_m: float = field(default=50000.0, metadata=_pos("N/m"))
     friction_coefficient: float = field(default=0.0, metadata={"ge": 0.0, "le": 1.0})
     # the contact force's direction: the undeformed strip surface's normal at the contact point, or
-    # the deformed strip's, with its linearisation in the step (reference solver only, for now)
+    # the deformed strip's, with its linearisation in the step (both solvers)
     contact_normal: Literal["undeformed", "deformed"] = "undeformed"
     kind: Literal["hybrid"] = "hybrid"
     source: str = ""

@@ -109,6 +109,13 @@ def test_episodes_with_and_without_a_running_surface_profile():
             **SHORT["pcenv/PantographLite-v0"])
 
 
+def test_the_deformed_normal_in_the_batch_is_the_single_envs():
+    """The follower contact (two more interface rows per pressed collector) through the batched
+    kernel: every copy equal to the bit to a single environment."""
+    compare("pcenv/Pantograph-v0", 2, seed=4, overrides=["pantograph.contact_normal=deformed"],
+            speed_kmh=[300.0, 380.0], **SHORT["pcenv/Pantograph-v0"])
+
+
 def test_the_surface_table_takes_memory_only_when_an_episode_has_one():
     """Without a running-surface profile the batch holds no table; the first episode with one
     widens it to the line's grid (5 mm over the whole line: 8 bytes a point per copy)."""

@@ -1,12 +1,12 @@
 """The contact along the deformed strip (pantograph.contact_normal: deformed) and friction along the
-sliding velocity, in the reference solver: closed-form force splits, the sliding direction, energy."""
+sliding velocity, in the reference solver (closed-form force splits, the sliding direction, energy)
+and the modal kernel's geometry (its agreement with the reference: tests/solver/modal/test_stepper.py)."""
 
 import numpy as np
 import pytest
 import scipy.sparse.linalg as spla
 
 from pcenv.config.bundled import load_scenario
-from pcenv.errors import ConfigError
 from pcenv.simulation import build_system
 from pcenv.solver.modal import ModalStepper
 from pcenv.solver.reference import ReferenceStepper
@@ -142,11 +142,33 @@ def test_the_follower_contact_conserves_energy_and_the_undeformed_normal_does_no
     assert drift0 > 10 * drift
 
 
-def test_the_modal_solver_refuses_the_deformed_normal():
-    s = load_scenario("en50318", ["pantograph=hybrid", "pantograph.contact_normal=deformed",
-                                  "catenary.mesh.element_length_m=1.0"])
-    with pytest.raises(ConfigError, match="pantograph.contact_normal"):
-        ModalStepper(build_system(s), 1e-3)
+@pytest.mark.parametrize("pantograph", ["rigid", "hybrid"])
+def test_the_modal_kernel_turns_the_normal_of_a_rolled_strip_as_the_reference(pantograph):
+    """The modal kernel's contact geometry in a rolled state: the closed-form normal, as the
+    reference's; the undeformed normal stays vertical there."""
+    from pcenv.solver.modal import kernel as kern
+
+    out = {}
+    for normal in ("deformed", "undeformed"):
+        sy = _system(pantograph, normal)
+        st = ModalStepper(sy, 1e-3, cutoff_hz=80.0)
+        u = _rolled_state(sy, pantograph)
+        n_cat = sy.catenary.n_dof
+        p = u[n_cat:]
+        wk = st._wk
+        c = sy.collectors[0]
+        x = sy.collector_x(c, 0.0)
+        nm = st.model.n_modes
+        code = kern.geometry(0, x, np.zeros(nm), p, True, 0.0, st._cat, st._mod, st._col, wk.ent_node[0],
+                             wk.ent_type[0], wk.ent_w[0], wk.prow_all[0], wk.rows, wk.normal, wk.dn,
+                             np.full(5, -2.0))[-1]
+        assert code == 0
+        out[normal] = wk.normal.copy()
+        if normal == "deformed":
+            ref = sy.contact_geometry(c, x, u).normal
+            np.testing.assert_allclose(out[normal], ref, atol=1e-9)
+    np.testing.assert_allclose(out["deformed"], np.array([0.0, 1.0, -THETA]) / np.hypot(1.0, THETA), atol=1e-9)
+    np.testing.assert_array_equal(out["undeformed"], [0.0, 1.0, 0.0])
 
 
 @pytest.mark.parametrize("pantograph", ["hybrid", "rigid"])

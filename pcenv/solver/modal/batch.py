@@ -70,7 +70,8 @@ def _work(w, b):
                 w.cand[b], w.alist[b], w.s_pred[b], w.s_cur[b], w.G[b], w.kap[b], w.sig[b], w.o_all[b], w.act[b],
                 w.act_new[b], w.seen[b], w.lam[b], w.lhs[b], w.bvec[b], w.x_all[b], w.v_pred[b], w.sm[b], w.gm[b],
                 w.lat_c[b], w.ypan[b], w.yvel[b], w.pv_pred[b], w.f_n[b], w.f_k[b], w.look[b], w.look_s[b],
-                w.look_sd[b], w.u_src[b], w.u_w[b])
+                w.look_sd[b], w.u_src[b], w.u_w[b], w.dn[b], w.f_on[b], w.f_h[b], w.fv_node[b], w.fv_type[b],
+                w.fv_w[b], w.fv_n[b], w.vrow[b], w.phiv[b], w.yv[b], w.yvv[b], w.fidx[b])
 
 
 @njit(cache=True, fastmath=FM, _nrt=False, nogil=True)
@@ -88,7 +89,8 @@ def run_batch(rows, n_sub, dt, hht, cfg, line, modes, pans, cols, states, works,
         pn = Pantographs(pans.exact, pans.Ap_inv, pans.Rup, pans.Rvp, pans.Rap, pans.Apt, copies.f_const[b],
                          pans.Phi, pans.G0, pans.G1, pans.MinvK, pans.MinvC, pans.Minv, pans.blk)
         cl = Collectors(cols.x0_m, cols.dof_off, cols.n_dof, cols.k_c, copies.y_ref[b], cols.mu, cols.tab_z0,
-                        cols.tab_dz, cols.tab_nz, cols.tab_rows, cols.tab_n0, cols.tab_h, cols.sensor)
+                        cols.tab_dz, cols.tab_nz, cols.tab_rows, cols.tab_n0, cols.tab_h, cols.sensor, cols.follow,
+                        cols.tab_dN)
         st = _state(states, b)
         wk = _work(works, b)
         speed = copies.speed_m_s[b]

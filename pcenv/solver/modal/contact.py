@@ -60,6 +60,36 @@ def surface(j, z, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, n0):
 
 
 @njit(cache=True, fastmath=FM)
+def surface_dn(j, z, tab_z0, tab_dz, tab_nz, tab_dN, dn):
+    """Collector j's normal change per DOF at lateral z (linear in its table), into dn (3, nl)."""
+    nz = tab_nz[j]
+    nl = dn.shape[1]
+    if nz == 1:
+        for r in range(3):
+            for i in range(nl):
+                dn[r, i] = tab_dN[j, 0, r, i]
+        return
+    f = min(max((z - tab_z0[j]) / tab_dz[j], 0.0), nz - 1.0)
+    k = min(int(f), nz - 2)
+    t = f - k
+    for r in range(3):
+        for i in range(nl):
+            dn[r, i] = (1 - t) * tab_dN[j, k, r, i] + t * tab_dN[j, k + 1, r, i]
+
+
+@njit(cache=True, fastmath=FM)
+def deform_normal(normal, dn, p_j):
+    """The normal turned by the collector's deformation p_j (n0 + dN p), in the Y-Z plane only
+    (the force of a wire along X is normal to its axis), renormalised."""
+    ny = normal[1] + dot(dn[1], p_j)
+    nz = normal[2] + dot(dn[2], p_j)
+    nn = np.sqrt(ny * ny + nz * nz)
+    normal[0] = 0.0
+    normal[1] = ny / nn
+    normal[2] = nz / nn
+
+
+@njit(cache=True, fastmath=FM)
 def hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent):
     """Append the cubic-Hermite entries of element e for DOF types a0 (displacement) and a0 + 1
     (rotation), weights ``scale * N``; fixed DOFs are left out. Returns the new entry count."""
@@ -76,24 +106,33 @@ def hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, 
 
 
 @njit(cache=True, fastmath=FM, inline="always")
-def geometry(j, x, q, p, use_state, line, modes, cols, ent_node, ent_type, ent_w, prow, rows, normal, lat):
-    """Contact vector of collector j at wire position x (state q, p if use_state).
+def geometry(j, x, q, p, use_state, lam_j, line, modes, cols, ent_node, ent_type, ent_w, prow, rows, normal, dn,
+             lat):
+    """Contact vector of collector j at wire position x (state q, p and contact force lam_j if use_state).
 
     Fills the wire entries (node, DOF type, weight), the pantograph row ``prow`` (local DOFs),
-    the surface rows and the normal; returns (n_entries, gap offset, element, xi, ok_code).
+    the surface rows and the normal (and, for a follower, ``dn``: the normal's change per DOF);
+    returns (n_entries, gap offset, element, xi, h, ok_code), h the distance from the contact
+    point to the wire's centre (the radius less the penetration lam_j / k_c; followers only).
     ``lat`` caches the lateral displacement and rotation of element ``lat[0]``'s nodes in the
     state q (``lat[0] = -1``: none; the caller resets it when q changes; ``-2``: the lateral
-    modes are at rest, nothing to read)."""
+    modes are at rest, nothing to read).
+
+    With the deformed normal (``cols.follow``, as :meth:`pcenv.solver.system.CoupledSystem.contact`)
+    the normal is the deformed strip's in the Y-Z plane, and the contact point is the closest
+    point, -h n_z from the point under the wire. Where the normal has a lateral part, the gap
+    offset takes back the relative lateral displacement of strip and wire that the point already
+    follows (the gap row counts it too)."""
     xn, node_dof, nodal = line.x_m, line.node_dof, line.nodal
     span, n_spans, stag = line.span_m, line.n_spans, line.stagger_m
     px0, pdx, pvals, radius = line.profile_x0_m, line.profile_dx_m, line.profile_m, line.wire_radius_m
     has_w, has_u = line.has_lateral, line.has_axial
     type_m0, type_width, type_ptr, phi_rows = modes.type_m0, modes.type_width, modes.type_ptr, modes.phi_rows
-    col_off, col_n, y_ref = cols.dof_off, cols.n_dof, cols.y_ref
+    col_off, col_n, y_ref, k_c, follow = cols.dof_off, cols.n_dof, cols.y_ref, cols.k_c, cols.follow
     tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h = (cols.tab_z0, cols.tab_dz, cols.tab_nz, cols.tab_rows,
                                                        cols.tab_n0, cols.tab_h)
     if not (x >= xn[0] and x <= xn[xn.size - 1]):
-        return 0, 0.0, 0, 0.0, ERR_OFF_LINE
+        return 0, 0.0, 0, 0.0, 0.0, ERR_OFF_LINE
     e = locate(xn, x)
     if e > xn.size - 2:
         e = xn.size - 2
@@ -104,6 +143,7 @@ def geometry(j, x, q, p, use_state, line, modes, cols, ent_node, ent_type, ent_w
     N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
     off, nl = col_off[j], col_n[j]
     lateral = stagger(x, span, n_spans, stag)
+    wire_w = 0.0  # the wire's lateral displacement there (its modes)
     if use_state and has_w and lat[0] != -2.0:
         if lat[0] != e:
             lat[1] = row_dot(e, 2, q, type_m0, type_width, type_ptr, phi_rows)
@@ -111,17 +151,31 @@ def geometry(j, x, q, p, use_state, line, modes, cols, ent_node, ent_type, ent_w
             lat[3] = row_dot(e + 1, 2, q, type_m0, type_width, type_ptr, phi_rows)
             lat[4] = row_dot(e + 1, 3, q, type_m0, type_width, type_ptr, phi_rows)
             lat[0] = e
-        lateral += N0 * lat[1] + N1 * lat[2] + N2 * lat[3] + N3 * lat[4]
+        wire_w = N0 * lat[1] + N1 * lat[2] + N2 * lat[3] + N3 * lat[4]
+        lateral += wire_w
     h, ok = surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
     if not ok:
-        return 0, 0.0, e, xi, ERR_OFF_STRIP
+        return 0, 0.0, e, xi, 0.0, ERR_OFF_STRIP
     if use_state:
         shift = dot(rows[2], p[off:off + nl])
         if shift != 0.0:
             lateral -= shift
             h, ok = surface(j, lateral, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
             if not ok:
-                return 0, 0.0, e, xi, ERR_OFF_STRIP
+                return 0, 0.0, e, xi, 0.0, ERR_OFF_STRIP
+    dz = 0.0
+    h_c = 0.0
+    if use_state and follow[j]:
+        surface_dn(j, lateral, tab_z0, tab_dz, tab_nz, cols.tab_dN, dn)
+        deform_normal(normal, dn, p[off:off + nl])
+        h_c = radius - lam_j / k_c[j] if lam_j > 0.0 else radius
+        dz = -h_c * normal[2]
+        if dz != 0.0:
+            h, ok = surface(j, lateral + dz, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
+            if not ok:
+                return 0, 0.0, e, xi, 0.0, ERR_OFF_STRIP
+            surface_dn(j, lateral + dz, tab_z0, tab_dz, tab_nz, cols.tab_dN, dn)
+            deform_normal(normal, dn, p[off:off + nl])
     n_ent = hermite_entries(e, 0, -normal[1], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, 0)
     if has_w and normal[2] != 0.0:
         n_ent = hermite_entries(e, 2, -normal[2], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent)
@@ -142,7 +196,9 @@ def geometry(j, x, q, p, use_state, line, modes, cols, ent_node, ent_type, ent_w
         t = min(max(f - k, 0.0), 1.0)
         height += (1 - t) * pvals[k] + t * pvals[k + 1]
     offset = normal[1] * (y_ref[j] + h - height) + radius
-    return n_ent, offset, e, xi, 0
+    if use_state and normal[2] != 0.0:
+        offset += normal[2] * (dz - (dot(rows[2], p[off:off + nl]) - wire_w))
+    return n_ent, offset, e, xi, h_c, 0
 
 
 @njit(cache=True, fastmath=FM)

@@ -25,9 +25,10 @@ from pcenv.solver.modal import contact as _contact
 from pcenv.solver.modal import ops as _ops
 from pcenv.solver.modal import structs as _structs
 from pcenv.solver.jit_cache import flush_if_changed
-from pcenv.solver.modal.contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, residual_entry
-from pcenv.solver.modal.ops import (FM, axpy, dot, dot2, dot3, dot4, newmark, predict, predict1, predict4, project,
-                                    row_axpy, row_dot, row_dots, solve_in_place, update, update_direct, update_direct4)
+from pcenv.solver.modal.contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, hermite_entries, residual_entry
+from pcenv.solver.modal.ops import (FM, axpy, dot, dot2, dot3, dot4, gram_follow, newmark, predict, predict1,
+                                    predict4, project, row_axpy, row_dot, row_dots, solve_in_place, update,
+                                    update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
 ERR_CYCLE, ERR_ITER, ERR_DIVERGED, ERR_NONFINITE, ERR_SINGULAR = 1, 2, 3, 6, 7
@@ -78,13 +79,16 @@ def watched(d, act_d, drop_x, xmin, xmax, window, ahead):
 
 
 @njit(cache=True, fastmath=FM, inline="always")
-def update_row(src, phic, phid, k0, k1):
-    """Modes k0:k1 of an interface's modal row: collector ``src``'s contact vector, or (from the
-    number of collectors on) dropper ``src - nc``'s elongation."""
-    nc = phic.shape[0]
+def update_row(src, phic, phid, phiv, k0, k1):
+    """Modes k0:k1 of an interface's modal row: collector ``src``'s contact vector, (from the
+    number of collectors on) dropper ``src - nc``'s elongation, or (past the droppers) collector
+    ``src - nc - nd``'s follower row V0."""
+    nc, nd = phic.shape[0], phid.shape[0]
     if src < nc:
         return phic[src, k0:k1]
-    return phid[src - nc, k0:k1]
+    if src < nc + nd:
+        return phid[src - nc, k0:k1]
+    return phiv[src - nc - nd, k0:k1]
 
 
 # ---------------------------------------------------------------------------- the step's phases
@@ -115,13 +119,39 @@ def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
     fex_m[fm0:fm1] = 0.0
     for i in range(fex_p.size):  # (a slice assignment would need numba's runtime: see run_steps)
         fex_p[i] = f_extra_p[i]
+    follow, dn, f_on, f_h, vrow = cols.follow, work.dn, work.f_on, work.f_h, work.vrow
+    node_dof = line.node_dof
     for j in range(nc):
-        ne, off, e, xi, code = geometry(j, x_all[j], q, p, True, line, modes, cols, ent_node[j], ent_type[j],
-                                         ent_w[j], prow_all[j], rows, normal, lat_c[j])
+        ne, off, e, xi, h_c, code = geometry(j, x_all[j], q, p, True, lam_c[j], line, modes, cols, ent_node[j],
+                                             ent_type[j], ent_w[j], prow_all[j], rows, normal, dn, lat_c[j])
         if code != 0:
             return code
         n_ent[j] = ne
         offs[j] = off
+        f_on[j] = follow[j] and lam_c[j] > 0.0
+        if f_on[j]:
+            # the follower rows (pcenv.solver.system.CoupledSystem.follower_rows): with t = e_x x n,
+            # V0 = t . (dW - dP) on the wire's vertical and lateral DOFs and the strip's rows,
+            # V1 = t . dN; the step's geometric stiffness is lam0 V^T [[0, -1], [-1, h]] V
+            f_h[j] = h_c
+            ty, tz = -normal[2], normal[1]
+            L = line.x_m[e + 1] - line.x_m[e]
+            x2 = xi * xi
+            x3 = x2 * xi
+            N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
+            nv = hermite_entries(e, 0, ty, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j],
+                                 work.fv_w[j], 0)
+            if line.has_lateral:
+                nv = hermite_entries(e, 2, tz, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j],
+                                     work.fv_w[j], nv)
+            work.fv_n[j] = nv
+            for i in range(nv):
+                live[type_blk[work.fv_type[j, i]]] = True
+            for i in range(col_n[j]):
+                vrow[j, 0, i] = -(ty * rows[1, i] + tz * rows[2, i])
+                vrow[j, 1, i] = ty * dn[1, i] + tz * dn[2, i]
+            project(nv, work.fv_node[j], work.fv_type[j], work.fv_w[j], work.phiv[j], type_m0, type_width,
+                    type_ptr, phi_rows)
         for c in range(3):
             nrm_last[j, c] = normal[c]
         # friction: mu F_n forward on the wire (axial DOFs), backward on the collector
@@ -227,7 +257,8 @@ def predict_free_motion(hht, modes, pans, cols, state, work):
 def select_interfaces(step, dt, cfg, modes, cols, state, work):
     """The step's candidate interfaces with their predicted gaps or elongations: all contacts;
     droppers slack, or within the window around the collectors, or found near slack by their
-    check in the predicted state. Returns (error code, number of interfaces)."""
+    check in the predicted state; then the follower contacts' rows. Returns (error code, number of
+    interfaces, number of contacts and droppers: the follower rows come after them)."""
     # one window from the last collector's to the first's: the droppers between two pantographs
     # are in the leading one's wake (watching each collector's own window alone moved the rear
     # pantograph's std by 0.6 % on the seed-double study)
@@ -300,14 +331,135 @@ def select_interfaces(step, dt, cfg, modes, cols, state, work):
         sig[j] = 1.0
         o_all[j] = offs[j]
         act[j] = lam_c[j] > 0.0
+    n_x = n_i
+    fidx, f_on, vrow = work.fidx, work.f_on, work.vrow
+    q, p, q_pred = state.q, state.p, work.q_pred
+    type_m0, type_width = modes.type_m0, modes.type_width
+    for i in range(n_x):
+        fidx[i] = -1
+    for j in range(nc):
+        if not f_on[j]:
+            continue
+        # the follower rows: V u at the end of the step (predicted) and minus V u at its start, so
+        # that their forces lam0 S V (u1 - u0) are those of the step's geometric stiffness (the
+        # wire's modes only: its quasi-static residual is left out of this linearisation)
+        o, n = col_off[j], col_n[j]
+        s1 = 0.0
+        s0 = 0.0
+        for t in (0, 2):  # V0's modal row lives in the vertical and lateral blocks
+            m0, m1 = type_m0[t], type_m0[t] + type_width[t]
+            if m1 > m0:
+                a1, a0 = dot2(work.phiv[j, m0:m1], q_pred[m0:m1], q[m0:m1])
+                s1 += a1
+                s0 += a0
+        for r in range(2):
+            s_pred[n_i] = dot(vrow[j, r, :n], p_pred[o:o + n]) + (s1 if r == 0 else 0.0)
+            o_all[n_i] = -(dot(vrow[j, r, :n], p[o:o + n]) + (s0 if r == 0 else 0.0))
+            kap[n_i] = lam_c[j]
+            sig[n_i] = 0.0
+            act[n_i] = True
+            cand[n_i] = -1
+            fidx[n_i] = 2 * j + r
+            n_i += 1
     for i in range(n_i):
         if not (np.isfinite(s_pred[i]) and np.isfinite(o_all[i])):
-            return ERR_NONFINITE, n_i
-    return 0, n_i
+            return ERR_NONFINITE, n_i, n_x
+    return 0, n_i, n_x
 
 
 @njit(cache=True, fastmath=FM, inline="always")
-def interface_flexibility(n_i, hht, modes, pans, cols, work):
+def pantograph_response(v, o, n, y, yv, pexact, G1, pblk, Apt, scale):
+    """The pantographs' response at the end of the step to a unit force along the row v of a
+    collector's DOFs o:o+n: y = scale A_p^-1 v (HHT) or the G1 rows (closed form; yv its velocity)."""
+    npan = y.size
+    for i in range(npan):
+        y[i] = 0.0
+        yv[i] = 0.0
+    if pexact:
+        for i in range(pblk[o, 0], pblk[o, 1]):  # the collector's own pantograph
+            y[i], yv[i] = dot2(v[:n], G1[i, o:o + n], G1[npan + i, o:o + n])
+    else:
+        for b1 in range(n):
+            r = v[b1]
+            if r != 0.0:
+                for i in range(npan):
+                    y[i] += scale * Apt[o + b1, i] * r
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def follower_modal(j, i, other_v, modes, work):
+    """The modal part of the flexibility between collector j's follower row V0 and collector i's
+    contact row (or, ``other_v``, its V0): over the vertical and lateral blocks, where V0 lives."""
+    phiv, phic, gain = work.phiv, work.phic, modes.coef[3]
+    acc = 0.0
+    for a in (0, 2):
+        m0, m1 = modes.type_m0[a], modes.type_m0[a] + modes.type_width[a]
+        if m1 > m0:
+            acc += dot3(phiv[j, m0:m1], (phiv[i, m0:m1] if other_v else phic[i, m0:m1]), gain[m0:m1])
+    return acc
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def follower_flexibility(n_i, n_x, modes, cols, work):
+    """G's rows and columns of the follower rows (n_x:n_i): the wire's modal part (V0 only) and
+    the pantographs' part; against the droppers, the modal part of HR (HR less its residual). One
+    pantograph with both strips following (the usual case) takes the modal parts in one pass."""
+    G, fidx, phiv, phic, vrow, yv, f_on = work.G, work.fidx, work.phiv, work.phic, work.vrow, work.yv, work.f_on
+    fv_node, fv_type, fv_w, fv_n, ypan, cand = (work.fv_node, work.fv_type, work.fv_w, work.fv_n, work.ypan,
+                                                work.cand)
+    gain, HR, R_dr = modes.coef[3], modes.HR, modes.R_dr
+    col_off, col_n = cols.dof_off, cols.n_dof
+    nc = col_n.size
+    pair = nc == 2 and f_on[0] and f_on[1]
+    g00 = g01 = g10 = g11 = h00 = h10 = h11 = 0.0
+    if pair:
+        for t in (0, 2):
+            m0, m1 = modes.type_m0[t], modes.type_m0[t] + modes.type_width[t]
+            if m1 > m0:
+                r0, r1, r2, r3, r4, r5, r6 = gram_follow(phic[0, m0:m1], phic[1, m0:m1], phiv[0, m0:m1],
+                                                         phiv[1, m0:m1], gain[m0:m1])
+                g00 += r0
+                g01 += r1
+                g10 += r2
+                g11 += r3
+                h00 += r4
+                h10 += r5
+                h11 += r6
+    for a in range(n_x, n_i):
+        j, r = fidx[a] // 2, fidx[a] % 2
+        o, n = col_off[j], col_n[j]
+        for i in range(nc):  # the contacts
+            acc = dot(vrow[j, r, :n], ypan[i, o:o + n])
+            if r == 0:
+                if pair:
+                    acc += (g00 if i == 0 else g01) if j == 0 else (g10 if i == 0 else g11)
+                else:
+                    acc += follower_modal(j, i, False, modes, work)
+            G[a, i] = acc
+            G[i, a] = acc
+        for ii in range(nc, n_x):  # the droppers
+            acc = 0.0
+            if r == 0:
+                d = cand[ii]
+                for ei in range(fv_n[j]):
+                    node, typ = fv_node[j, ei], fv_type[j, ei]
+                    acc += fv_w[j, ei] * (HR[d, node, typ] - R_dr[d, node, typ])
+            G[a, ii] = acc
+            G[ii, a] = acc
+        for b in range(n_x, a + 1):  # the follower rows (b <= a: j2 <= j)
+            j2, r2 = fidx[b] // 2, fidx[b] % 2
+            acc = dot(vrow[j, r, :n], yv[j2, r2, o:o + n])
+            if r == 0 and r2 == 0:
+                if pair:
+                    acc += h00 if j == 0 else (h10 if j2 == 0 else h11)
+                else:
+                    acc += follower_modal(j, j2, True, modes, work)
+            G[a, b] = acc
+            G[b, a] = acc
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def interface_flexibility(n_i, n_x, hht, modes, pans, cols, work):
     """G: the interfaces' flexibility over the step (modal step part, pantograph part, residual
     part), and the pantographs' response to a unit force at each contact at the end of the step,
     y_j = scale A_p^-1 b_j (HHT) or the G1 rows (closed form; yvel: its velocity), which the
@@ -343,14 +495,22 @@ def interface_flexibility(n_i, hht, modes, pans, cols, work):
                         ent_node[i, ei], ent_type[i, ei], ent_node[jj, ej], ent_type[jj, ej], R_node, reach)
             G[i, jj] = acc
             G[jj, i] = acc
-    for ii in range(nc, n_i):
+    for ii in range(nc, n_x):
         d = cand[ii]
-        for jj in range(nc, n_i):
+        for jj in range(nc, n_x):
             G[ii, jj] = Gdd[d, cand[jj]]
         for j in range(nc):
             acc = contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
             G[ii, j] = acc
             G[j, ii] = acc
+    if n_i > n_x:
+        f_on, vrow, yv, yvv = work.f_on, work.vrow, work.yv, work.yvv
+        for j in range(nc):
+            if f_on[j]:
+                for r in range(2):
+                    pantograph_response(vrow[j, r], col_off[j], col_n[j], yv[j, r], yvv[j, r], pexact, G1, pblk,
+                                        Apt, scale)
+        follower_flexibility(n_i, n_x, modes, cols, work)
 
 
 @njit(cache=True, fastmath=FM, inline="always")
@@ -360,6 +520,7 @@ def solve_active_set(n_i, max_iter, work):
     lam, alist, lhs, bvec, G, kap = work.lam, work.alist, work.lhs, work.bvec, work.G, work.kap
     act, act_new, seen, s_pred, s_cur, sig, o_all = (work.act, work.act_new, work.seen, work.s_pred, work.s_cur,
                                                      work.sig, work.o_all)
+    fidx, f_h = work.fidx, work.f_h
     n_seen = 0
     iters = 0
     for it in range(max_iter):
@@ -373,10 +534,22 @@ def solve_active_set(n_i, max_iter, work):
         if na:
             for r in range(na):
                 ir = alist[r]
-                for c in range(na):
-                    ic = alist[c]
-                    lhs[r, c] = kap[ir] * G[ir, ic] + (1.0 if r == c else 0.0)
-                bvec[r] = kap[ir] * (s_pred[ir] + o_all[ir])
+                if fidx[ir] < 0:
+                    for c in range(na):
+                        ic = alist[c]
+                        lhs[r, c] = kap[ir] * G[ir, ic] + (1.0 if r == c else 0.0)
+                    bvec[r] = kap[ir] * (s_pred[ir] + o_all[ir])
+                else:
+                    # a follower pair (rows a, a + 1): its forces are lam0 S (V u + o), S = [[0, -1], [-1, h]]
+                    a = ir - fidx[ir] % 2
+                    if fidx[ir] % 2 == 0:
+                        k0, k1 = 0.0, -kap[ir]
+                    else:
+                        k0, k1 = -kap[ir], kap[ir] * f_h[fidx[ir] // 2]
+                    for c in range(na):
+                        ic = alist[c]
+                        lhs[r, c] = k0 * G[a, ic] + k1 * G[a + 1, ic] + (1.0 if r == c else 0.0)
+                    bvec[r] = k0 * (s_pred[a] + o_all[a]) + k1 * (s_pred[a + 1] + o_all[a + 1])
             if not solve_in_place(lhs, bvec, na):
                 return ERR_SINGULAR, iters
             for r in range(na):
@@ -389,7 +562,7 @@ def solve_active_set(n_i, max_iter, work):
                 ic = alist[r]
                 s -= G[i, ic] * lam[ic]
             s_cur[i] = s
-            act_new[i] = sig[i] * (s + o_all[i]) > 0.0
+            act_new[i] = sig[i] * (s + o_all[i]) > 0.0 or fidx[i] >= 0  # (follower rows: always in)
             if act_new[i] != act[i]:
                 changed = True
                 if abs(s + o_all[i]) > 1e-9 * (1.0 + abs(o_all[i])):
@@ -420,7 +593,7 @@ def solve_active_set(n_i, max_iter, work):
 
 
 @njit(cache=True, fastmath=FM, inline="always")
-def apply_interface_forces(n_i, hht, with_accel, line, modes, pans, cols, state, work):
+def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, state, work):
     """The state at the end of the step with this step's interface forces (``with_accel``: also
     the pantographs' accelerations from their equations of motion under the closed form, which
     it does not carry). Returns (non-finite state, largest |p|)."""
@@ -448,7 +621,7 @@ def apply_interface_forces(n_i, hht, with_accel, line, modes, pans, cols, state,
     for d in range(nd):
         lam_d[d] = 0.0
         act_d[d] = False
-    for ii in range(nc, n_i):
+    for ii in range(nc, n_x):
         d = cand[ii]
         lam_d[d] = lam[ii]
         act_d[d] = act[ii]
@@ -460,6 +633,12 @@ def apply_interface_forces(n_i, hht, with_accel, line, modes, pans, cols, state,
             for b in range(blk.shape[0]):
                 if blk[b, 0] < m1 and blk[b, 1] > m0:
                     live[b] = True
+    fidx, phiv, vrow, yv, yvv = work.fidx, work.phiv, work.vrow, work.yv, work.yvv
+    for a in range(n_x, n_i):  # the follower rows V0 on the wire (V1 has no wire part)
+        if fidx[a] % 2 == 0 and lam[a] != 0.0:
+            u_src[n_u] = nc + nd + fidx[a] // 2
+            u_w[n_u] = lam[a]
+            n_u += 1
     direct = n_u <= 4
     if not direct:
         for k in range(nm):
@@ -468,10 +647,12 @@ def apply_interface_forces(n_i, hht, with_accel, line, modes, pans, cols, state,
             if u_w[r] != 0.0:
                 if u_src[r] < nc:
                     axpy(u_w[r], phic[u_src[r]], rhs_m)
-                else:
+                elif u_src[r] < nc + nd:
                     d = u_src[r] - nc
                     m0, m1 = phid_m0[d], phid_m1[d]
                     axpy(u_w[r], phid[d, m0:m1], rhs_m[m0:m1])
+                else:
+                    axpy(u_w[r], phiv[u_src[r] - nc - nd], rhs_m)
     for r in range(n_u, 4):  # rows past the last: the first again, with no weight
         u_src[r] = u_src[0]
         u_w[r] = 0.0
@@ -480,6 +661,10 @@ def apply_interface_forces(n_i, hht, with_accel, line, modes, pans, cols, state,
     for j in range(nc):
         for i in range(col_n[j]):
             rhs_p[col_off[j] + i] += lam[j] * prow_all[j, i]
+    for a in range(n_x, n_i):
+        j, r = fidx[a] // 2, fidx[a] % 2
+        for i in range(col_n[j]):
+            rhs_p[col_off[j] + i] += lam[a] * vrow[j, r, i]
     for j in range(nc):
         # the state changes: the cached lateral rows are stale, unless the lateral modes are
         # still at rest (-2: no lateral displacement to read)
@@ -492,15 +677,15 @@ def apply_interface_forces(n_i, hht, with_accel, line, modes, pans, cols, state,
         k0, k1 = blk[b, 0], blk[b, 1]
         if direct and n_u <= 2:
             tot += update_direct(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                 update_row(u_src[0], phic, phid, k0, k1), update_row(u_src[1], phic, phid, k0, k1),
+                                 update_row(u_src[0], phic, phid, phiv, k0, k1), update_row(u_src[1], phic, phid, phiv, k0, k1),
                                  u_w[0], u_w[1], q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1],
                                  c0, c1, c2, c3, c4, c5)
         elif direct:
             tot += update_direct4(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                  update_row(u_src[0], phic, phid, k0, k1),
-                                  update_row(u_src[1], phic, phid, k0, k1),
-                                  update_row(u_src[2], phic, phid, k0, k1),
-                                  update_row(u_src[3], phic, phid, k0, k1),
+                                  update_row(u_src[0], phic, phid, phiv, k0, k1),
+                                  update_row(u_src[1], phic, phid, phiv, k0, k1),
+                                  update_row(u_src[2], phic, phid, phiv, k0, k1),
+                                  update_row(u_src[3], phic, phid, phiv, k0, k1),
                                   u_w[0], u_w[1], u_w[2], u_w[3], q[k0:k1], qd[k0:k1],
                                   qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
         else:
@@ -516,11 +701,15 @@ def apply_interface_forces(n_i, hht, with_accel, line, modes, pans, cols, state,
         acc = 0.0
         for j in range(nc):
             acc += lam[j] * ypan[j, i]
+        for a in range(n_x, n_i):
+            acc += lam[a] * yv[fidx[a] // 2, fidx[a] % 2, i]
         p1 = p_pred[i] - acc
         if pexact:
             acc = 0.0
             for j in range(nc):
                 acc += lam[j] * yvel[j, i]
+            for a in range(n_x, n_i):
+                acc += lam[a] * yvv[fidx[a] // 2, fidx[a] % 2, i]
             p[i] = p1
             pd[i] = pv_pred[i] - acc
         else:
@@ -546,13 +735,15 @@ def contact_normals(line, modes, cols, state, work):
     as read after the call (the same as at the start of the step where neither the wire's
     lateral motion nor the strip's shape can change it, and then not recomputed)."""
     x_all, q, p, nrm_last, tab_nz, has_w = work.x_all, state.q, state.p, state.normal, cols.tab_nz, line.has_lateral
+    follow = cols.follow
     ent_node, ent_type, ent_w, prow_all, n_ent = work.ent_node, work.ent_type, work.ent_w, work.prow_all, work.n_ent
     rows, normal, lat_c = work.rows, work.normal, work.lat_c
     for j in range(x_all.size):
-        if not has_w and tab_nz[j] == 1:
+        if not has_w and tab_nz[j] == 1 and not follow[j]:
             continue
-        ne, off, e, xi, code = geometry(j, x_all[j], q, p, True, line, modes, cols, ent_node[j], ent_type[j],
-                                         ent_w[j], prow_all[j], rows, normal, lat_c[j])
+        ne, off, e, xi, h_c, code = geometry(j, x_all[j], q, p, True, state.lam_c[j], line, modes, cols,
+                                             ent_node[j], ent_type[j], ent_w[j], prow_all[j], rows, normal,
+                                             work.dn, lat_c[j])
         n_ent[j] = ne
         for c in range(3):
             nrm_last[j, c] = normal[c]
@@ -636,14 +827,15 @@ def run_steps(n_steps, step0, dt, speed, hht, cfg, line, modes, pans, cols, stat
         if code != 0:
             return code, step, n_rec
         predict_free_motion(hht, modes, pans, cols, state, work)
-        code, n_i = select_interfaces(step, dt, cfg, modes, cols, state, work)
+        code, n_i, n_x = select_interfaces(step, dt, cfg, modes, cols, state, work)
         if code != 0:
             return code, step, n_rec
-        interface_flexibility(n_i, hht, modes, pans, cols, work)
+        interface_flexibility(n_i, n_x, hht, modes, pans, cols, work)
         code, iters = solve_active_set(n_i, max_iter, work)
         if code != 0:
             return code, step, n_rec
-        bad, pmax = apply_interface_forces(n_i, hht, recording or last, line, modes, pans, cols, state, work)
+        bad, pmax = apply_interface_forces(n_i, n_x, hht, recording or last, line, modes, pans, cols, state,
+                                           work)
         smax = 0.0
         for i in range(n_i):
             smax = max(smax, abs(s_cur[i]))

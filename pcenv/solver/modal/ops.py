@@ -181,6 +181,41 @@ def dot3(a, b, c):
 
 
 @njit(cache=True, fastmath=FM)
+def gram_follow(c0, c1, v0, v1, g):
+    """The seven weighted sums of two collectors' follower rows v0, v1 against their contact rows
+    c0, c1 and each other, in one pass (g the weights):
+    (v0 g c0, v0 g c1, v1 g c0, v1 g c1, v0 g v0, v1 g v0, v1 g v1), each product as (g v) c."""
+    n = g.size
+    m = n >> 2
+    s0, s1, s2, s3, s4, s5, s6 = (splat4(0.0), splat4(0.0), splat4(0.0), splat4(0.0), splat4(0.0), splat4(0.0),
+                                  splat4(0.0))
+    for i in range(m):
+        k = 4 * i
+        gk = load4(g, k)
+        a0, a1 = load4(c0, k), load4(c1, k)
+        b0, b1 = load4(v0, k), load4(v1, k)
+        g0, g1 = gk * b0, gk * b1
+        s0 = s0 + g0 * a0
+        s1 = s1 + g0 * a1
+        s2 = s2 + g1 * a0
+        s3 = s3 + g1 * a1
+        s4 = s4 + g0 * b0
+        s5 = s5 + g1 * b0
+        s6 = s6 + g1 * b1
+    r0, r1, r2, r3, r4, r5, r6 = hsum4(s0), hsum4(s1), hsum4(s2), hsum4(s3), hsum4(s4), hsum4(s5), hsum4(s6)
+    for k in range(4 * m, n):
+        g0, g1 = g[k] * v0[k], g[k] * v1[k]
+        r0 += g0 * c0[k]
+        r1 += g0 * c1[k]
+        r2 += g1 * c0[k]
+        r3 += g1 * c1[k]
+        r4 += g0 * v0[k]
+        r5 += g1 * v0[k]
+        r6 += g1 * v1[k]
+    return r0, r1, r2, r3, r4, r5, r6
+
+
+@njit(cache=True, fastmath=FM)
 def row_dot(node, a, vec, type_m0, type_width, type_ptr, phi_rows):
     w = type_width[a]
     p = type_ptr[a] + node * w

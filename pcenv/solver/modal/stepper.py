@@ -107,10 +107,6 @@ class ModalStepper:
                  dropper_window_m: float = 20.0, scheme: str = "exact",
                  cache: bool = True, max_active_set_iterations: int = 50):
         check_time_step(system, dt_s)
-        if system.has_follower:
-            raise ConfigError("pantograph.contact_normal", "deformed",
-                              "the modal solver carries the undeformed normal only; use solver.kind: "
-                              "reference for the deformed strip's normal, or contact_normal: undeformed")
         if not -1.0 / 3.0 <= alpha <= 0.0:
             raise ValueError(f"alpha={alpha}: HHT needs -1/3 <= alpha <= 0")
         if scheme not in SCHEMES:
@@ -195,10 +191,14 @@ class ModalStepper:
         tab_rows = np.zeros((nc, nz, 3, nl))
         tab_n0 = np.zeros((nc, nz, 3))
         tab_h = np.zeros((nc, nz))
+        follow = np.array([sy.pantographs[c.pantograph].deformed_normal for c in sy.collectors], dtype=np.bool_)
+        tab_dN = np.zeros((nc, nz if follow.any() else 1, 3, nl))
         for j, t in enumerate(tabs):
             tab_rows[j, :t[2], :, :t[3].shape[2]] = t[3]
             tab_n0[j, :t[2]] = t[4]
             tab_h[j, :t[2]] = t[5]
+            if follow[j]:
+                tab_dN[j, :t[2], :, :t[6].shape[2]] = t[6]
         sensor = np.zeros((nc, 3, nl))
         for j, c in enumerate(sy.collectors):
             sensor[j, :, :c.n_dof] = sy.pantographs[c.pantograph].sensor_rows(c.index)
@@ -209,11 +209,12 @@ class ModalStepper:
                      np.array([c.k_c for c in sy.collectors], dtype=float), self._y_ref,
                      np.array([sy.pantographs[c.pantograph].friction_coefficient for c in sy.collectors], dtype=float),
                      np.array([t[0] for t in tabs]), np.array([t[1] for t in tabs]),
-                     np.array([t[2] for t in tabs], dtype=np.int64), tab_rows, tab_n0, tab_h, sensor)
+                     np.array([t[2] for t in tabs], dtype=np.int64), tab_rows, tab_n0, tab_h, sensor, follow,
+                     tab_dN)
         nd = phid.shape[0]
         nm = md.n_modes
         npan = sy.n_dof - n_cat
-        ni = nc + nd
+        ni = 3 * nc + nd  # contacts, droppers and two follower rows per collector
         self._q_pred, self._v_pred, self._lat_cache = np.zeros(nm), np.zeros(nm), np.full((nc, 5), -1.0)
         self._wk = Work(np.zeros((nc, nm)), np.zeros((nc, nl)), np.zeros((nc, 10), dtype=np.int64),
                     np.zeros((nc, 10), dtype=np.int64), np.zeros((nc, 10)), np.zeros(nc, dtype=np.int64),
@@ -225,7 +226,11 @@ class ModalStepper:
                     np.zeros(ni), np.zeros(nc), self._v_pred, np.zeros(nc), np.zeros((nc, nc)),
                     self._lat_cache, np.zeros((nc, npan)), np.zeros((nc, npan)), np.zeros(npan),
                     np.zeros(npan), np.zeros(npan), np.zeros(nd, dtype=np.int64),
-                    np.zeros(nd), np.zeros(nd), np.zeros(max(ni, 4), dtype=np.int64), np.zeros(max(ni, 4)))
+                    np.zeros(nd), np.zeros(nd), np.zeros(max(ni, 4), dtype=np.int64), np.zeros(max(ni, 4)),
+                    np.zeros((3, nl)), np.zeros(nc, dtype=np.bool_), np.zeros(nc), np.zeros((nc, 10), dtype=np.int64),
+                    np.zeros((nc, 10), dtype=np.int64), np.zeros((nc, 10)), np.zeros(nc, dtype=np.int64),
+                    np.zeros((nc, 2, nl)), np.zeros((nc if follow.any() else 0, nm)), np.zeros((nc, 2, npan)),
+                    np.zeros((nc, 2, npan)), np.full(ni, -1, dtype=np.int64))
         sup = cat.support_uplift_dofs
         node_of_v = {int(d): i for i, d in enumerate(md.node_dof[:, 0]) if d >= 0}
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)
@@ -336,9 +341,9 @@ class ModalStepper:
             e_node, e_type, e_w = np.zeros(10, dtype=np.int64), np.zeros(10, dtype=np.int64), np.zeros(10)
             prow = np.zeros(self._wk.prow_all.shape[1])
             rows, normal = np.zeros_like(self._wk.rows), np.zeros(3)
-            ne, off, _e, _xi, code = kern.geometry(j, float(self._col_x0[j]), np.zeros(nm), p0, False, self._cat,
-                                                    self._mod, self._col, e_node, e_type, e_w, prow, rows, normal,
-                                                    np.full(5, -1.0))
+            ne, off, _e, _xi, _h, code = kern.geometry(j, float(self._col_x0[j]), np.zeros(nm), p0, False, 0.0,
+                                                        self._cat, self._mod, self._col, e_node, e_type, e_w, prow,
+                                                        rows, normal, np.zeros_like(rows), np.full(5, -1.0))
             if code:
                 raise SimulationError(_ERRORS[code], step=0, time_s=0.0)
             ents.append((e_node[:ne], e_type[:ne], e_w[:ne], normal[1]))

@@ -3,8 +3,8 @@
 :class:`pcenv.solver.modal.ModalStepper` builds them once (``Line``, ``Modes``, ``Pantographs``,
 ``Collectors``, ``Work``), at every reset (``State``) and per run (``Records``); the kernel
 (:mod:`pcenv.solver.modal.kernel`) reads every field by name. Shapes use ``nm`` modes, ``nc``
-collectors (all pantographs), ``nd`` droppers, ``np_`` pantograph DOFs, ``ni = nc + nd``
-interfaces, ``nl`` the most DOFs of one collector, ``nn`` line nodes; DOF types
+collectors (all pantographs), ``nd`` droppers, ``np_`` pantograph DOFs, ``ni = 3 nc + nd``
+interfaces (the follower contact's two rows per collector among them), ``nl`` the most DOFs of one collector, ``nn`` line nodes; DOF types
 0..4 are v, theta_v, w (lateral), theta_w, u (axial).
 """
 
@@ -117,6 +117,8 @@ class Collectors(NamedTuple):
     tab_n0: np.ndarray  # (nc, nz, 3) the undeformed normal
     tab_h: np.ndarray  # (nc, nz) the undeformed height
     sensor: np.ndarray  # (nc, 3, nl) accelerometer rows
+    follow: np.ndarray  # (nc,) bool: the contact follows the deformed surface's normal
+    tab_dN: np.ndarray  # (nc, nz, 3, nl) the normal's change per collector DOF (followers; else (nc, 0, 3, nl))
 
 
 class State(NamedTuple):
@@ -189,8 +191,22 @@ class Work(NamedTuple):
     look: np.ndarray  # (nd,) droppers looked at
     look_s: np.ndarray  # (nd,) their elongation
     look_sd: np.ndarray  # (nd,) and rate
-    u_src: np.ndarray  # (max(ni, 4),) rows of the update: collector j, or nc + dropper
+    u_src: np.ndarray  # (max(ni, 4),) rows of the update: collector j, nc + dropper, or nc + nd + collector (V0)
     u_w: np.ndarray  # their forces
+    # the follower contact (deformed normal): two more interface rows per collector pressed at the
+    # step's start, V0 = t . (dW - dP) and V1 = t . dN q (t the surface's tangent in the Y-Z plane)
+    dn: np.ndarray  # (3, nl) the normal's change per collector DOF at the contact point
+    f_on: np.ndarray  # (nc,) bool: collector j's follower rows are in this step
+    f_h: np.ndarray  # (nc,) the distance from its contact point to the wire's centre
+    fv_node: np.ndarray  # (nc, 10) V0's wire entries: node, DOF type, weight
+    fv_type: np.ndarray
+    fv_w: np.ndarray
+    fv_n: np.ndarray  # (nc,)
+    vrow: np.ndarray  # (nc, 2, nl) V0 and V1 on the collector's DOFs
+    phiv: np.ndarray  # (nc, nm) V0's modal row ((0, nm) without followers)
+    yv: np.ndarray  # (nc, 2, np_) the pantographs' response to a unit force along V0, V1
+    yvv: np.ndarray  # (nc, 2, np_) ... its velocity (closed form)
+    fidx: np.ndarray  # (ni,) 2 j + r for the follower rows among the interfaces, -1 for the others
 
 
 class Records(NamedTuple):

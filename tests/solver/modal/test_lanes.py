@@ -72,6 +72,16 @@ def test_dot_products_follow_the_documented_order_to_the_bit(n):
 
 
 @pytest.mark.parametrize("n", SIZES)
+def test_the_follower_gram_pass_follows_the_documented_order(n):
+    """gram_follow's seven sums: each term (g v) c, in lanes, as dot3 would order a sum."""
+    c0, c1, v0, v1, g = _vectors(n, 5, seed=2)
+    c0l, c1l, v0l, v1l, gl = (x.tolist() for x in (c0, c1, v0, v1, g))
+    pairs = [(v0l, c0l), (v0l, c1l), (v1l, c0l), (v1l, c1l), (v0l, v0l), (v1l, v0l), (v1l, v1l)]
+    expected = tuple(_ref_lane_sum([(gl[k] * v[k]) * c[k] for k in range(n)]) for v, c in pairs)
+    assert ops.gram_follow(c0, c1, v0, v1, g) == expected
+
+
+@pytest.mark.parametrize("n", SIZES)
 def test_four_row_passes_equal_one_row_at_a_time(n):
     r = _vectors(n, 4, seed=2)
     x, y = _vectors(n, 2, seed=3)

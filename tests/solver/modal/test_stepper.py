@@ -93,6 +93,24 @@ def test_modal_agrees_with_reference_on_seed_hybrid():
     assert a_m == pytest.approx(a_r, rel=0.05)
 
 
+@pytest.mark.parametrize("pantograph", ["hybrid", pytest.param("rigid", marks=pytest.mark.slow)])
+def test_modal_agrees_with_reference_with_the_deformed_normal(pantograph):
+    """The follower contact (the deformed strip's normal, its geometric stiffness in the step) in
+    both solvers: the same margins as the undeformed case, and the Z force and the strip-centre
+    accelerations too (measured on hybrid: std 0.35 %, worst band 0.57 dB, Z std 0.2 %, peak
+    acceleration 2.1 %)."""
+    ref, mod = _pair(f"seed-350-{pantograph}", SEED_QUICK + ["pantograph.contact_normal=deformed"])
+    _assert_agree(ref, mod)
+    fz_r = ref.force_component_N(0, 2)[ref._in_section(0)]
+    fz_m = mod.force_component_N(0, 2)[mod._in_section(0)]
+    assert fz_r.std() > 5.0  # the Z force is there ...
+    assert fz_m.std() == pytest.approx(fz_r.std(), rel=0.02)  # ... and agrees
+    assert fz_m.mean() == pytest.approx(fz_r.mean(), abs=0.02 * fz_r.std())
+    a_r = np.abs(ref.raw.collector_accel_ms2).max()
+    a_m = np.abs(mod.raw.collector_accel_ms2).max()
+    assert a_m == pytest.approx(a_r, rel=0.05)
+
+
 def test_modes_of_a_small_pencil_match_dense_eigh():
     rng = np.random.default_rng(1)
     n = 120
@@ -205,17 +223,20 @@ def test_a_non_finite_state_stops_with_step_and_time():
         st.run(5)
 
 
-@pytest.mark.parametrize("scenario, scheme", [("en50318", "exact"), ("en50318", "hht"), ("seed-350-hybrid", "exact")])
-def test_pure_python_path_gives_the_compiled_result(tmp_path, scenario, scheme):
+@pytest.mark.parametrize("scenario, scheme, extra", [("en50318", "exact", ""), ("en50318", "hht", ""),
+                                                     ("seed-350-hybrid", "exact", ""),
+                                                     ("seed-350-hybrid", "exact", "pantograph.contact_normal=deformed")])
+def test_pure_python_path_gives_the_compiled_result(tmp_path, scenario, scheme, extra):
     """NUMBA_DISABLE_JIT=1 runs the same kernel as Python: the results agree to the bit (both step
-    rules; the seed line adds the 3D wire, two collectors on hybrid strips, friction, blocks at rest).
+    rules; the seed line adds the 3D wire, two collectors on hybrid strips, friction, blocks at rest,
+    and with the deformed normal the follower rows).
     The kernel is compiled without fast-math and its sums are in explicit lanes (pcenv/solver/modal/
     lanes.py), so Python's IEEE arithmetic in the same order gives the same numbers."""
     code = (
         "import json, sys; from pcenv.config.bundled import load_scenario;"
         "from pcenv.simulation import build_system; from pcenv.solver.modal import integrate_modal;"
         f"s = load_scenario('{scenario}', ['catenary.n_spans=2', 'catenary.mesh.element_length_m=1.0',"
-        "'start_m=10', 'end_m=90', 'section_m=[20, 80]', 'solver.dt_s=0.001']);"
+        f"'start_m=10', 'end_m=90', 'section_m=[20, 80]', 'solver.dt_s=0.001'{', ' + repr(extra) if extra else ''}]);"
         f"h, st = integrate_modal(build_system(s), 0.05, s.solver.dt_s, cutoff_hz=80.0, scheme='{scheme}');"
         "print(json.dumps(h.contact_force_N.sum(1).tolist()))"
     )
@@ -232,16 +253,19 @@ def test_pure_python_path_gives_the_compiled_result(tmp_path, scenario, scheme):
     assert np.array_equal(out["0"], out["1"])
 
 
-def test_modal_agrees_with_two_rigid_pantographs_and_irregularities():
+@pytest.mark.parametrize("normal", ["undeformed", pytest.param("deformed", marks=pytest.mark.slow)])
+def test_modal_agrees_with_two_rigid_pantographs_and_irregularities(normal):
     """Several pantographs, the rigid pan-head (roll, stagger), a dropper height error and a
     positional bump: the same agreement as on the single-pantograph cases. Both at 0.5 ms with the
     modes by the reference's rule: the rear pantograph loses contact here, and the reference's
     filtered minimum is not converged at 0.5 ms (-3.26 N; -3.93 N at 0.25 ms, where the exact
-    modal scheme gives -4.20 N and -4.31 N at 0.5 ms), so the same rule isolates the modal model."""
+    modal scheme gives -4.20 N and -4.31 N at 0.5 ms), so the same rule isolates the modal model.
+    With the deformed normal the four collectors take the follower rows' general path (the one
+    pantograph's fast path is the other cases')."""
     ov = ["catenary.mesh.element_length_m=0.5", "solver.dt_s=0.0005", "pantograph=rigid",
           "pantograph_offsets_m=[0, 60]", "start_m=85", "end_m=260", "section_m=[100, 195]",
           "irregularity={defects: [{span: 3, dropper: 2, height_error_m: 0.01}, "
-          "{position_m: 200.0, length_m: 2.0, height_error_m: -0.005}]}"]
+          "{position_m: 200.0, length_m: 2.0, height_error_m: -0.005}]}", f"pantograph.contact_normal={normal}"]
     ref, mod = _pair("seed-350-dsa380", ov, HHT)
     for p in range(2):
         r, m = ref.force_stats(p), mod.force_stats(p)

@@ -22,7 +22,9 @@ def _shapes(st: ModalStepper) -> dict:
     sy, md = st.system, st.model
     nm, nc, nd = md.n_modes, len(sy.collectors), md.phid.shape[0]
     npan = sy.n_dof - sy.catenary.n_dof
-    ni, nl, nn = nc + nd, max(c.n_dof for c in sy.collectors), len(sy.catenary.geo.x_m)
+    ni, nl, nn = 3 * nc + nd, max(c.n_dof for c in sy.collectors), len(sy.catenary.geo.x_m)
+    follow = sy.has_follower
+    nz = int(st._col.tab_nz.max())
     n_b = st._mod.blk.shape[0]
     return {
         "Line": dict(x_m=(nn,), node_dof=(nn, 5), profile_m=(0,)),
@@ -34,7 +36,8 @@ def _shapes(st: ModalStepper) -> dict:
                             G1=(2 * npan, npan), MinvK=(npan, npan), MinvC=(npan, npan), Minv=(npan, npan),
                             blk=(npan, 2)),
         "Collectors": dict(x0_m=(nc,), dof_off=(nc,), n_dof=(nc,), k_c=(nc,), y_ref=(nc,), mu=(nc,), tab_z0=(nc,),
-                           tab_dz=(nc,), tab_nz=(nc,), sensor=(nc, 3, nl)),
+                           tab_dz=(nc,), tab_nz=(nc,), tab_rows=(nc, nz, 3, nl), tab_n0=(nc, nz, 3), tab_h=(nc, nz),
+                           sensor=(nc, 3, nl), follow=(nc,), tab_dN=(nc, nz if follow else 1, 3, nl)),
         "State": dict(q=(nm,), qd=(nm,), qdd=(nm,), p=(npan,), pd=(npan,), pdd=(npan,), fnl_m=(nm,), fnl_p=(npan,),
                       fex_m_prev=(nm,), fex_p_prev=(npan,), lam_c=(nc,), lam_d=(nd,), act_d=(nd,), last_d=(nd,),
                       counters=(3,), normal=(nc, 3), rate_d=(nd,), next_d=(nd,), live=(n_b,)),
@@ -44,11 +47,14 @@ def _shapes(st: ModalStepper) -> dict:
                      o_all=(ni,), act=(ni,), act_new=(ni,), seen=(st.max_iter + 1, ni), lam=(ni,), lhs=(ni, ni),
                      bvec=(ni,), x_all=(nc,), v_pred=(nm,), sm=(nc,), gm=(nc, nc), lat_c=(nc, 5), ypan=(nc, npan),
                      yvel=(nc, npan), pv_pred=(npan,), f_n=(npan,), f_k=(npan,), look=(nd,), look_s=(nd,),
-                     look_sd=(nd,), u_src=(max(ni, 4),), u_w=(max(ni, 4),)),
+                     look_sd=(nd,), u_src=(max(ni, 4),), u_w=(max(ni, 4),), dn=(3, nl), f_on=(nc,), f_h=(nc,),
+                     fv_node=(nc, 10), fv_type=(nc, 10), fv_w=(nc, 10), fv_n=(nc,), vrow=(nc, 2, nl),
+                     phiv=(nc if follow else 0, nm), yv=(nc, 2, npan), yvv=(nc, 2, npan), fidx=(ni,)),
     }
 
 
-@pytest.mark.parametrize("overrides", [SEED_QUICK, DOUBLE_QUICK], ids=["one", "two"])
+@pytest.mark.parametrize("overrides", [SEED_QUICK, DOUBLE_QUICK, SEED_QUICK + ["pantograph.contact_normal=deformed"]],
+                         ids=["one", "two", "deformed"])
 def test_every_field_has_its_documented_shape(overrides):
     st = ModalStepper(build_system(load_scenario("seed-350-hybrid", overrides)), 1e-3)
     built = {"Line": st._cat, "Modes": st._mod, "Pantographs": st._pan, "Collectors": st._col, "State": st._st,
