@@ -27,6 +27,7 @@ from numba import njit
 from pcenv.errors import SimulationError
 from pcenv.solver.jit_cache import flush_if_changed
 from pcenv.solver.modal import kernel as _kernel
+from pcenv.solver.fastcall import FastCall
 from pcenv.solver.modal.kernel import run_steps
 from pcenv.solver.modal.ops import FM
 from pcenv.solver.modal.structs import Collectors, Line, Pantographs, State, Work
@@ -118,6 +119,8 @@ flush_if_changed("modal_batch", [run_batch],
                   _kernel._contact.__file__, _kernel._structs.__file__])
 
 
+_RUN_BATCH = FastCall(run_batch)  # (the dispatcher's type resolution costs more than a small batch's step)
+
 CHUNKS_PER_THREAD = 4  # copies are handed out in up to this many chunks per thread (their costs differ) ...
 MIN_CHUNK = 4  # ... of at least this many copies where there are enough (a hand-over costs some 30 us)
 
@@ -141,7 +144,7 @@ def _share(pool, threads: int, tasks) -> None:
                 item = next(parts, None)
             if item is None:
                 return
-            run_batch(item[0], *item[1])
+            _RUN_BATCH(item[0], *item[1])
 
     helpers = [pool.submit(work) for _ in range(threads - 1)]
     work()
@@ -229,7 +232,7 @@ class ModalBatch:
         in the outputs (``code``, ``err_step``), not raised: the other copies go on."""
         rows = np.ascontiguousarray(rows, dtype=np.int64)
         if self._pool is None or self.threads == 1 or rows.size < 2:
-            run_batch(rows, *self._args())
+            _RUN_BATCH(rows, *self._args())
         else:
             _share(self._pool, self.threads, [(rows, self._args())])
         self._finish(rows)
@@ -310,7 +313,7 @@ class GroupedBatch:
                 tasks.append((batch, mine))
         if self._pool is None or sum(m.size for _, m in tasks) < 2:
             for batch, mine in tasks:
-                run_batch(mine, *batch._args())
+                _RUN_BATCH(mine, *batch._args())
         else:  # every group's copies in one hand-out: one meeting of the threads per step
             _share(self._pool, self.threads, [(mine, batch._args()) for batch, mine in tasks])
         for batch, mine in tasks:

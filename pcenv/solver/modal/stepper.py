@@ -36,6 +36,7 @@ import numpy as np
 
 from pcenv.errors import ConfigError, SimulationError
 from pcenv.notice import notice
+from pcenv.solver.fastcall import FastCall
 from pcenv.solver.modal import kernel as kern
 from pcenv.solver.cache import cached_arrays
 from pcenv.solver.modal.model import CatenaryModalModel, build_modal_model, model_key
@@ -81,6 +82,7 @@ def modal_model_for(system: CoupledSystem, cutoff_hz: float, residual: bool = Tr
 
 
 _KERNEL_CALLED = [False]
+_RUN_STEPS = FastCall(kern.run_steps)  # (the dispatcher's type resolution costs as much as a few steps)
 
 
 def _announce_compilation() -> None:
@@ -498,7 +500,7 @@ class ModalStepper:
             _KERNEL_CALLED[0] = True
             if getattr(kern.run_steps, "signatures", None) == []:  # (None: a plain function, no JIT)
                 _announce_compilation()
-        code, step, n_rec = kern.run_steps(
+        code, step, n_rec = _RUN_STEPS(
             int(n_steps), int(self.step_index), float(self.dt_s), float(self.system.speed_m_s), self._hht,
             self._settings, self._cat, self._mod, self._pan, self._col, self._st, self._wk, rec, f_extra_p,
             int(record_every), int(rec0))
