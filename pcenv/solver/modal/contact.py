@@ -89,6 +89,27 @@ def deform_normal(normal, dn, p_j):
     normal[2] = nz / nn
 
 
+@njit(cache=True, fastmath=FM, _nrt=False)
+def closest_point(j, lateral, lam_j, h, p_j, radius, cols, rows, normal, dn):
+    """A follower's contact: the deformed normal in the Y-Z plane at the wire's lateral position,
+    then the closest point, -h_c n_z beside it (h_c = radius - lam_j / k_c, radius out of contact),
+    with its surface (rows, normal, dn). Returns (height, dz, h_c, ok). (Not inlined: the
+    undeformed geometry keeps its own code.)"""
+    tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, tab_dN = (cols.tab_z0, cols.tab_dz, cols.tab_nz, cols.tab_rows,
+                                                               cols.tab_n0, cols.tab_h, cols.tab_dN)
+    surface_dn(j, lateral, tab_z0, tab_dz, tab_nz, tab_dN, dn)
+    deform_normal(normal, dn, p_j)
+    h_c = radius - lam_j / cols.k_c[j] if lam_j > 0.0 else radius
+    dz = -h_c * normal[2]
+    if dz != 0.0:
+        h, ok = surface(j, lateral + dz, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
+        if not ok:
+            return h, dz, h_c, False
+        surface_dn(j, lateral + dz, tab_z0, tab_dz, tab_nz, tab_dN, dn)
+        deform_normal(normal, dn, p_j)
+    return h, dz, h_c, True
+
+
 @njit(cache=True, fastmath=FM)
 def hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent):
     """Append the cubic-Hermite entries of element e for DOF types a0 (displacement) and a0 + 1
@@ -128,7 +149,7 @@ def geometry(j, x, q, p, use_state, lam_j, line, modes, cols, ent_node, ent_type
     px0, pdx, pvals, radius = line.profile_x0_m, line.profile_dx_m, line.profile_m, line.wire_radius_m
     has_w, has_u = line.has_lateral, line.has_axial
     type_m0, type_width, type_ptr, phi_rows = modes.type_m0, modes.type_width, modes.type_ptr, modes.phi_rows
-    col_off, col_n, y_ref, k_c, follow = cols.dof_off, cols.n_dof, cols.y_ref, cols.k_c, cols.follow
+    col_off, col_n, y_ref, follow = cols.dof_off, cols.n_dof, cols.y_ref, cols.follow
     tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h = (cols.tab_z0, cols.tab_dz, cols.tab_nz, cols.tab_rows,
                                                        cols.tab_n0, cols.tab_h)
     if not (x >= xn[0] and x <= xn[xn.size - 1]):
@@ -166,16 +187,9 @@ def geometry(j, x, q, p, use_state, lam_j, line, modes, cols, ent_node, ent_type
     dz = 0.0
     h_c = 0.0
     if use_state and follow[j]:
-        surface_dn(j, lateral, tab_z0, tab_dz, tab_nz, cols.tab_dN, dn)
-        deform_normal(normal, dn, p[off:off + nl])
-        h_c = radius - lam_j / k_c[j] if lam_j > 0.0 else radius
-        dz = -h_c * normal[2]
-        if dz != 0.0:
-            h, ok = surface(j, lateral + dz, tab_z0, tab_dz, tab_nz, tab_rows, tab_n0, tab_h, rows, normal)
-            if not ok:
-                return 0, 0.0, e, xi, 0.0, ERR_OFF_STRIP
-            surface_dn(j, lateral + dz, tab_z0, tab_dz, tab_nz, cols.tab_dN, dn)
-            deform_normal(normal, dn, p[off:off + nl])
+        h, dz, h_c, ok = closest_point(j, lateral, lam_j, h, p[off:off + nl], radius, cols, rows, normal, dn)
+        if not ok:
+            return 0, 0.0, e, xi, 0.0, ERR_OFF_STRIP
     n_ent = hermite_entries(e, 0, -normal[1], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, 0)
     if has_w and normal[2] != 0.0:
         n_ent = hermite_entries(e, 2, -normal[2], N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent)

@@ -97,6 +97,36 @@ def update_row(src, phic, phid, phiv, k0, k1):
 # runtime (see there), so handing a phase the structures costs no reference counting.
 
 
+@njit(cache=True, fastmath=FM, _nrt=False)
+def follower_rows(j, e, xi, h_c, line, modes, cols, state, work):
+    """Collector j's follower rows (pcenv.solver.system.CoupledSystem.follower_rows) from the
+    contact geometry just computed (work.rows, work.normal, work.dn): with t = e_x x n,
+    V0 = t . (dW - dP) on the wire's vertical and lateral DOFs and the strip's rows, V1 = t . dN;
+    the step's geometric stiffness is lam0 V^T [[0, -1], [-1, h]] V. (Not inlined: the undeformed
+    step keeps its own code.)"""
+    rows, normal, dn, vrow, live = work.rows, work.normal, work.dn, work.vrow, state.live
+    type_m0, type_width, type_ptr, phi_rows, type_blk = (modes.type_m0, modes.type_width, modes.type_ptr,
+                                                         modes.phi_rows, modes.type_blk)
+    node_dof = line.node_dof
+    work.f_h[j] = h_c
+    ty, tz = -normal[2], normal[1]
+    L = line.x_m[e + 1] - line.x_m[e]
+    x2 = xi * xi
+    x3 = x2 * xi
+    N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
+    nv = hermite_entries(e, 0, ty, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j], work.fv_w[j], 0)
+    if line.has_lateral:
+        nv = hermite_entries(e, 2, tz, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j], work.fv_w[j], nv)
+    work.fv_n[j] = nv
+    for i in range(nv):
+        live[type_blk[work.fv_type[j, i]]] = True
+    for i in range(cols.n_dof[j]):
+        vrow[j, 0, i] = -(ty * rows[1, i] + tz * rows[2, i])
+        vrow[j, 1, i] = ty * dn[1, i] + tz * dn[2, i]
+    project(nv, work.fv_node[j], work.fv_type[j], work.fv_w[j], work.phiv[j], type_m0, type_width, type_ptr,
+            phi_rows)
+
+
 @njit(cache=True, fastmath=FM, inline="always")
 def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
     """Collector positions at the end of the step and their contact vectors in the state at its
@@ -119,8 +149,7 @@ def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
     fex_m[fm0:fm1] = 0.0
     for i in range(fex_p.size):  # (a slice assignment would need numba's runtime: see run_steps)
         fex_p[i] = f_extra_p[i]
-    follow, dn, f_on, f_h, vrow = cols.follow, work.dn, work.f_on, work.f_h, work.vrow
-    node_dof = line.node_dof
+    follow, dn, f_on = cols.follow, work.dn, work.f_on
     for j in range(nc):
         ne, off, e, xi, h_c, code = geometry(j, x_all[j], q, p, True, lam_c[j], line, modes, cols, ent_node[j],
                                              ent_type[j], ent_w[j], prow_all[j], rows, normal, dn, lat_c[j])
@@ -130,28 +159,7 @@ def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
         offs[j] = off
         f_on[j] = follow[j] and lam_c[j] > 0.0
         if f_on[j]:
-            # the follower rows (pcenv.solver.system.CoupledSystem.follower_rows): with t = e_x x n,
-            # V0 = t . (dW - dP) on the wire's vertical and lateral DOFs and the strip's rows,
-            # V1 = t . dN; the step's geometric stiffness is lam0 V^T [[0, -1], [-1, h]] V
-            f_h[j] = h_c
-            ty, tz = -normal[2], normal[1]
-            L = line.x_m[e + 1] - line.x_m[e]
-            x2 = xi * xi
-            x3 = x2 * xi
-            N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
-            nv = hermite_entries(e, 0, ty, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j],
-                                 work.fv_w[j], 0)
-            if line.has_lateral:
-                nv = hermite_entries(e, 2, tz, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j],
-                                     work.fv_w[j], nv)
-            work.fv_n[j] = nv
-            for i in range(nv):
-                live[type_blk[work.fv_type[j, i]]] = True
-            for i in range(col_n[j]):
-                vrow[j, 0, i] = -(ty * rows[1, i] + tz * rows[2, i])
-                vrow[j, 1, i] = ty * dn[1, i] + tz * dn[2, i]
-            project(nv, work.fv_node[j], work.fv_type[j], work.fv_w[j], work.phiv[j], type_m0, type_width,
-                    type_ptr, phi_rows)
+            follower_rows(j, e, xi, h_c, line, modes, cols, state, work)
         for c in range(3):
             nrm_last[j, c] = normal[c]
         # friction: mu F_n forward on the wire (axial DOFs), backward on the collector
@@ -253,6 +261,41 @@ def predict_free_motion(hht, modes, pans, cols, state, work):
             p_pred[i] = dot(Ap_inv[i, lo:hi], rhs_p[lo:hi])
 
 
+@njit(cache=True, fastmath=FM, _nrt=False)
+def follower_gaps(n_i, modes, cols, state, work):
+    """The follower rows among the interfaces, from n_i on: V u at the end of the step (predicted)
+    and minus V u at its start, so that their forces lam0 S V (u1 - u0) are those of the step's
+    geometric stiffness (the wire's modes only: its quasi-static residual is left out of this
+    linearisation). Returns the new number of interfaces."""
+    fidx, f_on, vrow, lam_c = work.fidx, work.f_on, work.vrow, state.lam_c
+    s_pred, kap, sig, o_all, act, cand = work.s_pred, work.kap, work.sig, work.o_all, work.act, work.cand
+    q, p, q_pred, p_pred = state.q, state.p, work.q_pred, work.p_pred
+    type_m0, type_width = modes.type_m0, modes.type_width
+    col_off, col_n = cols.dof_off, cols.n_dof
+    for j in range(col_n.size):
+        if not f_on[j]:
+            continue
+        o, n = col_off[j], col_n[j]
+        s1 = 0.0
+        s0 = 0.0
+        for t in (0, 2):  # V0's modal row lives in the vertical and lateral blocks
+            m0, m1 = type_m0[t], type_m0[t] + type_width[t]
+            if m1 > m0:
+                a1, a0 = dot2(work.phiv[j, m0:m1], q_pred[m0:m1], q[m0:m1])
+                s1 += a1
+                s0 += a0
+        for r in range(2):
+            s_pred[n_i] = dot(vrow[j, r, :n], p_pred[o:o + n]) + (s1 if r == 0 else 0.0)
+            o_all[n_i] = -(dot(vrow[j, r, :n], p[o:o + n]) + (s0 if r == 0 else 0.0))
+            kap[n_i] = lam_c[j]
+            sig[n_i] = 0.0
+            act[n_i] = True
+            cand[n_i] = -1
+            fidx[n_i] = 2 * j + r
+            n_i += 1
+    return n_i
+
+
 @njit(cache=True, fastmath=FM, inline="always")
 def select_interfaces(step, dt, cfg, modes, cols, state, work):
     """The step's candidate interfaces with their predicted gaps or elongations: all contacts;
@@ -332,35 +375,13 @@ def select_interfaces(step, dt, cfg, modes, cols, state, work):
         o_all[j] = offs[j]
         act[j] = lam_c[j] > 0.0
     n_x = n_i
-    fidx, f_on, vrow = work.fidx, work.f_on, work.vrow
-    q, p, q_pred = state.q, state.p, work.q_pred
-    type_m0, type_width = modes.type_m0, modes.type_width
+    fidx, f_on = work.fidx, work.f_on
     for i in range(n_x):
         fidx[i] = -1
     for j in range(nc):
-        if not f_on[j]:
-            continue
-        # the follower rows: V u at the end of the step (predicted) and minus V u at its start, so
-        # that their forces lam0 S V (u1 - u0) are those of the step's geometric stiffness (the
-        # wire's modes only: its quasi-static residual is left out of this linearisation)
-        o, n = col_off[j], col_n[j]
-        s1 = 0.0
-        s0 = 0.0
-        for t in (0, 2):  # V0's modal row lives in the vertical and lateral blocks
-            m0, m1 = type_m0[t], type_m0[t] + type_width[t]
-            if m1 > m0:
-                a1, a0 = dot2(work.phiv[j, m0:m1], q_pred[m0:m1], q[m0:m1])
-                s1 += a1
-                s0 += a0
-        for r in range(2):
-            s_pred[n_i] = dot(vrow[j, r, :n], p_pred[o:o + n]) + (s1 if r == 0 else 0.0)
-            o_all[n_i] = -(dot(vrow[j, r, :n], p[o:o + n]) + (s0 if r == 0 else 0.0))
-            kap[n_i] = lam_c[j]
-            sig[n_i] = 0.0
-            act[n_i] = True
-            cand[n_i] = -1
-            fidx[n_i] = 2 * j + r
-            n_i += 1
+        if f_on[j]:
+            n_i = follower_gaps(n_i, modes, cols, state, work)
+            break
     for i in range(n_i):
         if not (np.isfinite(s_pred[i]) and np.isfinite(o_all[i])):
             return ERR_NONFINITE, n_i, n_x
@@ -399,17 +420,24 @@ def follower_modal(j, i, other_v, modes, work):
     return acc
 
 
-@njit(cache=True, fastmath=FM, inline="always")
-def follower_flexibility(n_i, n_x, modes, cols, work):
+@njit(cache=True, fastmath=FM, _nrt=False)
+def follower_flexibility(n_i, n_x, hht, modes, pans, cols, work):
     """G's rows and columns of the follower rows (n_x:n_i): the wire's modal part (V0 only) and
     the pantographs' part; against the droppers, the modal part of HR (HR less its residual). One
-    pantograph with both strips following (the usual case) takes the modal parts in one pass."""
+    pantograph with both strips following (the usual case) takes the modal parts in one pass. (Not
+    inlined, as the other follower parts: the undeformed step keeps its own code.)"""
     G, fidx, phiv, phic, vrow, yv, f_on = work.G, work.fidx, work.phiv, work.phic, work.vrow, work.yv, work.f_on
     fv_node, fv_type, fv_w, fv_n, ypan, cand = (work.fv_node, work.fv_type, work.fv_w, work.fv_n, work.ypan,
                                                 work.cand)
     gain, HR, R_dr = modes.coef[3], modes.HR, modes.R_dr
     col_off, col_n = cols.dof_off, cols.n_dof
     nc = col_n.size
+    yvv = work.yvv
+    for j in range(nc):  # the pantographs' response to the follower rows' forces
+        if f_on[j]:
+            for r in range(2):
+                pantograph_response(vrow[j, r], col_off[j], col_n[j], yv[j, r], yvv[j, r], pans.exact, pans.G1,
+                                    pans.blk, pans.Apt, hht.scale)
     pair = nc == 2 and f_on[0] and f_on[1]
     g00 = g01 = g10 = g11 = h00 = h10 = h11 = 0.0
     if pair:
@@ -504,13 +532,7 @@ def interface_flexibility(n_i, n_x, hht, modes, pans, cols, work):
             G[ii, j] = acc
             G[j, ii] = acc
     if n_i > n_x:
-        f_on, vrow, yv, yvv = work.f_on, work.vrow, work.yv, work.yvv
-        for j in range(nc):
-            if f_on[j]:
-                for r in range(2):
-                    pantograph_response(vrow[j, r], col_off[j], col_n[j], yv[j, r], yvv[j, r], pexact, G1, pblk,
-                                        Apt, scale)
-        follower_flexibility(n_i, n_x, modes, cols, work)
+        follower_flexibility(n_i, n_x, hht, modes, pans, cols, work)
 
 
 @njit(cache=True, fastmath=FM, inline="always")
