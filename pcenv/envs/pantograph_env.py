@@ -179,6 +179,9 @@ class PantographEnv(gym.Env):
         offsets = tuple(i * self.spacing_m for i in range(self.n_pantographs))
         self.speed_range_kmh = p.speed_kmh
         self.speed_weights = p.speed_weights
+        if p.speed_weights is not None:  # the draw's cumulative distribution over the bins
+            w = np.asarray(p.speed_weights, dtype=float)
+            self._speed_cdf = np.concatenate(([0.0], np.cumsum(w) / w.sum()))
         self.uplift_scale_range = p.uplift_scale
         self.tension_scale_range = p.tension_scale
         self.tension_scale_levels = p.tension_scale_levels
@@ -497,14 +500,13 @@ class PantographEnv(gym.Env):
         lo, hi = self.speed_range_kmh
         if self.speed_weights is None or not hi > lo:
             return self._sample(lo, hi)
-        w = np.asarray(self.speed_weights, dtype=float)
-        cdf = np.concatenate(([0.0], np.cumsum(w) / w.sum()))
+        cdf = self._speed_cdf
         u = float(self.np_random.uniform(0.0, 1.0))
-        k = min(int(np.searchsorted(cdf, u, side="right")) - 1, w.size - 1)
-        while w[k] == 0.0:  # (u on the edge of an empty bin)
-            k += 1
+        # cdf[k] <= u < cdf[k + 1] holds for a bin of positive weight only (an empty bin has
+        # cdf[k] == cdf[k + 1]); the clamp covers a last cdf entry a rounding below 1
+        k = min(int(np.searchsorted(cdf, u, side="right")) - 1, cdf.size - 2)
         share = (u - cdf[k]) / (cdf[k + 1] - cdf[k])
-        width = (hi - lo) / w.size
+        width = (hi - lo) / (cdf.size - 1)
         return float(min(hi, lo + (k + min(max(share, 0.0), 1.0)) * width))
 
     def _begin(self, opts: dict):

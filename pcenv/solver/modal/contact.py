@@ -110,6 +110,15 @@ def closest_point(j, lateral, lam_j, h, p_j, radius, cols, rows, normal, dn):
     return h, dz, h_c, True
 
 
+@njit(cache=True, fastmath=FM, inline="always")
+def hermite_shapes(xi, L):
+    """The cubic-Hermite shape functions of an element of length L at xi in [0, 1] (as
+    pcenv.numerics.beam's): displacement and rotation at the first node, then at the second."""
+    x2 = xi * xi
+    x3 = x2 * xi
+    return 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
+
+
 @njit(cache=True, fastmath=FM)
 def hermite_entries(e, a0, scale, N0, N1, N2, N3, node_dof, ent_node, ent_type, ent_w, n_ent):
     """Append the cubic-Hermite entries of element e for DOF types a0 (displacement) and a0 + 1
@@ -159,9 +168,7 @@ def geometry(j, x, q, p, use_state, lam_j, line, modes, cols, ent_node, ent_type
         e = xn.size - 2
     L = xn[e + 1] - xn[e]
     xi = (x - xn[e]) / L
-    x2 = xi * xi
-    x3 = x2 * xi
-    N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
+    N0, N1, N2, N3 = hermite_shapes(xi, L)
     off, nl = col_off[j], col_n[j]
     lateral = stagger(x, span, n_spans, stag)
     wire_w = 0.0  # the wire's lateral displacement there (its modes)

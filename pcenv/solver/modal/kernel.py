@@ -25,7 +25,8 @@ from pcenv.solver.modal import contact as _contact
 from pcenv.solver.modal import ops as _ops
 from pcenv.solver.modal import structs as _structs
 from pcenv.solver.jit_cache import flush_if_changed
-from pcenv.solver.modal.contact import ERR_OFF_LINE, ERR_OFF_STRIP, geometry, hermite_entries, residual_entry
+from pcenv.solver.modal.contact import (ERR_OFF_LINE, ERR_OFF_STRIP, geometry, hermite_entries, hermite_shapes,
+                                        residual_entry)
 from pcenv.solver.modal.ops import (FM, axpy, dot, dot2, dot3, dot4, gram_follow, newmark, predict, predict1,
                                     predict4, project, row_axpy, row_dot, row_dots, solve_in_place, update,
                                     update_direct, update_direct4)
@@ -110,10 +111,7 @@ def follower_rows(j, e, xi, h_c, line, modes, cols, state, work):
     node_dof = line.node_dof
     work.f_h[j] = h_c
     ty, tz = -normal[2], normal[1]
-    L = line.x_m[e + 1] - line.x_m[e]
-    x2 = xi * xi
-    x3 = x2 * xi
-    N0, N1, N2, N3 = 1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)
+    N0, N1, N2, N3 = hermite_shapes(xi, line.x_m[e + 1] - line.x_m[e])
     nv = hermite_entries(e, 0, ty, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j], work.fv_w[j], 0)
     if line.has_lateral:
         nv = hermite_entries(e, 2, tz, N0, N1, N2, N3, node_dof, work.fv_node[j], work.fv_type[j], work.fv_w[j], nv)
@@ -499,21 +497,7 @@ def interface_flexibility(n_i, n_x, hht, modes, pans, cols, work):
     col_off, col_n = cols.dof_off, cols.n_dof
     nc, npan = col_n.size, ypan.shape[1]
     for j in range(nc):
-        o, n = col_off[j], col_n[j]
-        if pexact:
-            for i in range(npan):
-                ypan[j, i] = 0.0
-                yvel[j, i] = 0.0
-            for i in range(pblk[o, 0], pblk[o, 1]):  # the collector's own pantograph
-                ypan[j, i], yvel[j, i] = dot2(prow_all[j, :n], G1[i, o:o + n], G1[npan + i, o:o + n])
-        else:
-            for i in range(npan):
-                ypan[j, i] = 0.0
-            for b1 in range(n):
-                r = prow_all[j, b1]
-                if r != 0.0:
-                    for i in range(npan):
-                        ypan[j, i] += scale * Apt[o + b1, i] * r
+        pantograph_response(prow_all[j], col_off[j], col_n[j], ypan[j], yvel[j], pexact, G1, pblk, Apt, scale)
     for i in range(nc):
         for jj in range(i, nc):
             acc = gm[i, jj] + dot(prow_all[i, :col_n[i]], ypan[jj, col_off[i]:col_off[i] + col_n[i]])
