@@ -63,6 +63,7 @@ def test_batched_benchmark_rows_and_table(tmp_path, capsys):
         assert r["id"] == "pcenv/PantographLite-v0" and r["calls"] == 20
         assert 0.05 < r["env_over_kernel"] < 1.5
         assert r["env_over_kernel"] == pytest.approx(r["env_steps_per_s"] / r["kernel_steps_per_s"])
+        assert 0.0 < r["kernel_share"] < 1.0  # the kernel's part of the env steps' own time
         assert 1e5 < r["bytes_per_copy"] < 16e6
     assert set(rep["single_steps_per_s"]) == {"pcenv/PantographLite-v0"}
     table = format_batched(rows, rep["single_steps_per_s"])

@@ -21,7 +21,8 @@ ACTUATOR_LOCATIONS = ("frame", "head")
 
 def action_to_command_N(action: np.ndarray, max_force_N: float) -> np.ndarray:
     """The one mapping from an action in [-1, 1] (clipped) to a force command (N); 0 is passive."""
-    return np.clip(np.asarray(action, dtype=float), -1.0, 1.0) * float(max_force_N)
+    # (np.minimum of np.maximum: np.clip's numbers, for a third of its call overhead)
+    return np.minimum(np.maximum(np.asarray(action, dtype=float), -1.0), 1.0) * float(max_force_N)
 
 
 def _finite(name: str, value, allowed: str, low: float | None = None, strict: bool = False) -> float:

@@ -14,9 +14,10 @@ import math
 
 import numpy as np
 
-from pcenv.envs.batch_jit import actuate
+from pcenv.envs.batch_jit import SOURCE_CODES, actuate, readings
 from pcenv.envs.observation import SENSOR_GROUPS, scale_and_clip
 from pcenv.envs.reward import REWARD_TERMS, SIGMA_SHARE
+from pcenv.envs.sensing import SensorLayout
 
 
 class BatchActuator:
@@ -98,6 +99,7 @@ class NoiseStreams:
         self._pos = np.zeros(n_copies, dtype=np.int64)  # rows of the buffer used
         self._used = np.zeros(n_copies, dtype=np.int64)  # steps drawn for in the episode
         self._left = np.zeros(n_copies, dtype=np.int64)  # steps the episode may still draw for
+        self._all = np.arange(n_copies)
 
     def start(self, b: int, rng, n_steps: int) -> None:
         """Copy b's episode, of at most ``n_steps`` steps, begins (its reset's own draws are done)."""
@@ -112,17 +114,16 @@ class NoiseStreams:
             return np.empty((len(self._pos[rows]), 0))
         pos = self._pos[rows]
         empty = pos >= self._len[rows]
+        idx = self._all[rows]
         if empty.any():
-            ids = np.arange(len(self._pos))[rows][empty]
-            for b in ids.tolist():
+            for b in idx[empty].tolist():
                 n = int(min(self.block, max(self._left[b], 1)))
                 self._buf[b, :n] = self._rng[b].standard_normal((n, self.n_noisy))
                 self._left[b] -= n
                 self._len[b], self._pos[b] = n, 0
             pos = self._pos[rows]
-        idx = np.arange(len(self._pos))[rows]
         out = self._buf[idx, pos]
-        self._pos[rows] += 1
+        self._pos[rows] = pos + 1
         self._used[rows] += 1
         return out
 
@@ -145,23 +146,27 @@ class BatchSensing:
 
     def __init__(self, sensing, pans, mass: np.ndarray, n_cat: int):
         self.s = sensing
-        # per pantograph: its DOFs counted from the first pantograph DOF, accelerometer rows, frame row
-        self.pans = [(slice(p.off - n_cat, p.off - n_cat + p.n), p.rows, p.frame) for p in pans]
+        # the pantographs' DOFs counted from the first pantograph DOF (the batch's state arrays)
+        self.layout = SensorLayout(pans, base=n_cat)
         self.mass = mass
+        # the observation's gather plan, entry by entry, for the compiled end of a step (observe)
+        e = sensing.entries
+        self.code = np.array([SOURCE_CODES[x.source] for x in e], dtype=np.int64)
+        self.index = np.array([x.index for x in e], dtype=np.int64)
+        groups = {g: i for i, g in enumerate(SENSOR_GROUPS)}
+        self.noise_grp = np.array([groups[g] for g, _ in sensing.noise_slots], dtype=np.int64)
+        self.noise_idx = np.array([i for _, i in sensing.noise_slots], dtype=np.int64)
+        self.offsets = np.array(sensing.offsets_m, dtype=float)
 
     def sense(self, P: np.ndarray, PD: np.ndarray, PDD: np.ndarray, contact_N: np.ndarray,
               actuator_N: np.ndarray) -> dict:
         """:meth:`Sensing.sense` per copy: (B, ...) signals from the states (B, pantograph DOFs)."""
-        acc, disp, vel = [], [], []
-        for sl, rows, frame in self.pans:
-            acc.append(np.matmul(rows, np.ascontiguousarray(PDD[:, sl])[:, :, None])[:, :, 0])
-            disp.append(np.matmul(np.ascontiguousarray(P[:, sl])[:, None, :], frame[:, None])[:, 0, 0])
-            vel.append(np.matmul(np.ascontiguousarray(PD[:, sl])[:, None, :], frame[:, None])[:, 0, 0])
-        acc = np.concatenate(acc, axis=1)
+        lay, B = self.layout, len(P)
+        acc, disp, vel = np.empty((B, lay.n_acc)), np.empty((B, lay.n_p)), np.empty((B, lay.n_p))
+        readings(P, PD, PDD, lay.lo, lay.n, lay.acc_rows, lay.acc_pan, lay.frame, acc, disp, vel)
         lam = np.array(contact_N, dtype=float)
-        return {"force_N": lam - self.mass * acc, "accel_ms2": acc, "frame_disp_m": np.stack(disp, axis=1),
-                "frame_vel_ms": np.stack(vel, axis=1), "actuator_N": np.array(actuator_N, dtype=float),
-                "contact_N": lam}
+        return {"force_N": lam - self.mass * acc, "accel_ms2": acc, "frame_disp_m": disp, "frame_vel_ms": vel,
+                "actuator_N": np.array(actuator_N, dtype=float), "contact_N": lam}
 
     def filter_step(self, filt: dict, true: dict, rows) -> None:
         """One solver step of every group's low-pass, in place, for the copies ``rows``."""

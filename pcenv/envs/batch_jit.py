@@ -11,6 +11,7 @@ these only where every such sum has fewer than eight terms and keeps numpy for t
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 SEQUENTIAL_MAX = 7  # terms of a sum that numpy adds in order
@@ -42,6 +43,20 @@ def actuate(cmd, force, line, head, k, dmax, limited, fmax, n_sub, idx, w, n_idx
         if delay:
             head = (head + 1) % delay
     return head
+
+
+@njit(cache=True)
+def clip_actions(raw, out):
+    """``out`` = the actions ``raw`` (B, n) clipped to [-1, 1] as np.minimum(np.maximum(raw, -1), 1)
+    in float64; False (``out`` unfinished) if any is not finite."""
+    for b in range(raw.shape[0]):
+        for i in range(raw.shape[1]):
+            x = np.float64(raw[b, i])
+            if not np.isfinite(x):
+                return False
+            x = x if x > -1.0 else -1.0  # (np.maximum and np.minimum take their second operand on ties)
+            out[b, i] = x if x < 1.0 else 1.0
+    return True
 
 
 @njit(cache=True)
@@ -117,3 +132,130 @@ def mean_over_steps(F, out):
             for s in range(1, n_sub):
                 acc = acc + F[k, s, p]
             out[k, p] = acc / n_sub
+
+
+@njit(cache=True, inline="always")
+def _readings(P, PD, PDD, b, lo, n, acc_rows, acc_pan, frame, acc, disp, vel, r_out):
+    """State b's accelerometer readings ``acc[r_out, r]`` = acc_rows[r] . PDD[b, lo:lo+n] of its
+    pantograph, and the frames' ``disp``/``vel[r_out, i]`` = frame[i] . P / PD; each sum adds the
+    products in order from the pantograph's first DOF."""
+    for r in range(acc_rows.shape[0]):
+        i = acc_pan[r]
+        o = lo[i]
+        s = 0.0
+        for m in range(n[i]):
+            s = s + acc_rows[r, m] * PDD[b, o + m]
+        acc[r_out, r] = s
+    for i in range(lo.size):
+        o = lo[i]
+        s1 = 0.0
+        s2 = 0.0
+        for m in range(n[i]):
+            s1 = s1 + frame[i, m] * P[b, o + m]
+            s2 = s2 + frame[i, m] * PD[b, o + m]
+        disp[r_out, i] = s1
+        vel[r_out, i] = s2
+
+
+@njit(cache=True)
+def readings(P, PD, PDD, lo, n, acc_rows, acc_pan, frame, acc, disp, vel):
+    """The sensors' dot products for B states (P, PD, PDD: (B, DOFs)), as :class:`SensorLayout`
+    lays them out: acc (B, accelerometers), disp and vel (B, pantographs). The single and the
+    vector environments both read their sensors through this, so their sums agree to the bit."""
+    for b in range(P.shape[0]):
+        _readings(P, PD, PDD, b, lo, n, acc_rows, acc_pan, frame, acc, disp, vel, b)
+
+
+# the signals an observation entry may read (``ObsEntry.source``), by code
+SOURCE_CODES = {"force_N": 0, "accel_ms2": 1, "frame_disp_m": 2, "frame_vel_ms": 3, "actuator_N": 4,
+                "speed_kmh": 5, "span_sin": 6, "span_cos": 7, "ft_hist": 8, "act_hist": 9, "contact_N": 10,
+                "wire_uplift_m": 11, "wire_vel_ms": 12}
+
+
+@njit(cache=True)
+def observe(rows, P, PD, PDD, lam, act, a, lo, n, acc_rows, acc_pan, frame, mass, filt_F, filt_a, filt_d,
+            filt_v, filt_u, z, noise_std, noise_grp, noise_idx, speed_m_s, speed_kmh, t_now, start_m, offsets,
+            span_m, ft_hist, act_hist, wire_up, wire_vel, code, index, scale, low, high, prev, x_out, obs):
+    """The end of a control step of the copies ``rows`` without sensor low-pass (k: a copy's place
+    in the step's arrays, b = rows[k] its slot): the true signals from the last substep's state (P,
+    PD, PDD: (k, pantograph DOFs); lam, act: its contact and actuator forces), which are also the
+    filter states (filt_*[b]); plus noise (z: the copy's draws, noise_std, group code and index of
+    each noisy entry); the previous action and the action history; each pantograph's position
+    (x_out[k]) and span phase; the scaled, clipped observation obs[b] (code, index: each entry's
+    signal and place in it); then the force history. The single environment's arithmetic, element
+    by element in its order."""
+    n_acc, n_p = acc_rows.shape[0], lo.size
+    L_ft, L_act = ft_hist.shape[1], act_hist.shape[1]
+    acc = np.empty((1, n_acc))
+    disp = np.empty((1, n_p))
+    vel = np.empty((1, n_p))
+    meas = np.empty((5, max(n_acc, n_p)))
+    sin = np.empty(n_p)
+    cos = np.empty(n_p)
+    two_pi = 2.0 * np.pi
+    for k in range(rows.size):
+        b = rows[k]
+        _readings(P, PD, PDD, k, lo, n, acc_rows, acc_pan, frame, acc, disp, vel, 0)
+        for r in range(n_acc):
+            f = lam[k, r] - mass[r] * acc[0, r]
+            filt_F[b, r] = f
+            filt_a[b, r] = acc[0, r]
+            meas[0, r] = f
+            meas[1, r] = acc[0, r]
+        for i in range(n_p):
+            filt_d[b, i] = disp[0, i]
+            filt_v[b, i] = vel[0, i]
+            filt_u[b, i] = act[k, i]
+            meas[2, i] = disp[0, i]
+            meas[3, i] = vel[0, i]
+            meas[4, i] = act[k, i]
+        for s in range(noise_std.size):
+            g, i = noise_grp[s], noise_idx[s]
+            meas[g, i] = meas[g, i] + noise_std[s] * z[k, s]
+        for i in range(n_p):
+            prev[b, i] = a[k, i]
+        if L_act:
+            for h in range(L_act - 1, 0, -1):
+                for i in range(n_p):
+                    act_hist[b, h, i] = act_hist[b, h - 1, i]
+            for i in range(n_p):
+                act_hist[b, 0, i] = a[k, i]
+        for i in range(n_p):
+            x = start_m - offsets[i] + speed_m_s[b] * t_now[k]
+            x_out[k, i] = x
+            ph = two_pi * (x % span_m) / span_m
+            sin[i] = np.sin(ph)
+            cos[i] = np.cos(ph)
+        for e in range(code.size):
+            c, j = code[e], index[e]
+            if c <= 4:
+                v = meas[c, j]
+            elif c == 5:
+                v = speed_kmh[b]
+            elif c == 6:
+                v = sin[j]
+            elif c == 7:
+                v = cos[j]
+            elif c == 8:
+                v = ft_hist[b, j // ft_hist.shape[2], j % ft_hist.shape[2]]
+            elif c == 9:
+                v = act_hist[b, j // n_p, j % n_p]
+            elif c == 10:
+                v = lam[k, j]
+            elif c == 11:
+                v = wire_up[k, j]
+            else:
+                v = wire_vel[k, j]
+            y = v / scale[e]
+            if not np.isfinite(y):
+                y = 0.0
+            # np.maximum then np.minimum, which take their second operand on ties (+-0)
+            y = y if y > low[e] else low[e]
+            y = y if y < high[e] else high[e]
+            obs[b, e] = np.float32(y)
+        if L_ft:
+            for h in range(L_ft - 1, 0, -1):
+                for r in range(n_acc):
+                    ft_hist[b, h, r] = ft_hist[b, h - 1, r]
+            for r in range(n_acc):
+                ft_hist[b, 0, r] = meas[0, r]

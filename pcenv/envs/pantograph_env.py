@@ -26,7 +26,7 @@ from pcenv.envs.episode import Episode
 from pcenv.envs.params import EnvParams
 from pcenv.envs.presets import load_presets
 from pcenv.envs.reward import REWARD_TERMS, reward_terms, target_mean_force_N, total_reward
-from pcenv.envs.sensing import Sensing
+from pcenv.envs.sensing import SensorLayout, Sensing
 from pcenv.envs.stepper import modal_stepper, reference_stepper
 from pcenv.envs.surface import SEED_MAX, draw_surface, episode_profile, parse_surface
 from pcenv.envs.systems import build_env_system
@@ -145,6 +145,7 @@ class _Entry:
     surface: object = None  # the IrregularityParams whose running surface the system holds
     pans: list[_Pan] = field(default_factory=list)
     mass: np.ndarray | None = None  # collector masses, all pantographs
+    layout: object = None  # the sensors packed for the compiled readings (SensorLayout)
     flat: bool = True  # no model overrides the vertical contact (lumped): F_vertical = lam_c
     # (the rigid strips override it for their X and Z rows; their normal stays (0, 1, 0), so the
     # general path, lam_c times the normal's Y, gives the same numbers)
@@ -421,6 +422,7 @@ class PantographEnv(gym.Env):
             entry = _Entry(system, stepper, uplift, surface)
             entry.pans = self._pans(system)
             entry.mass = np.concatenate([p.mass for p in entry.pans])
+            entry.layout = SensorLayout(entry.pans)
             entry.flat = all(type(pg).contact_geometry is Pantograph.contact_geometry for pg in system.pantographs)
             self._systems[key] = entry
             while len(self._systems) > self.max_cached_systems:

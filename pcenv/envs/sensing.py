@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from pcenv.envs.batch_jit import readings
 from pcenv.envs.observation import (SENSOR_GROUPS, gather_plan, lowpass_gain, observation_entries,
                                    scale_and_clip)
 
@@ -68,16 +69,15 @@ class Sensing:
         """True sensor signals now (before bandwidth and noise), and the contact forces."""
         st = entry.stepper
         lam = self.contact_force(entry) if contact_N is None else np.array(contact_N, dtype=float)
-        u, v, a = st.u, st.v, st.a
-        acc, disp, vel = [], [], []
-        for p in entry.pans:
-            sl = slice(p.off, p.off + p.n)
-            acc.append(p.rows @ a[sl])
-            disp.append(p.frame @ u[sl])
-            vel.append(p.frame @ v[sl])
-        acc = np.concatenate(acc)
-        return {"force_N": lam - entry.mass * acc, "accel_ms2": acc, "frame_disp_m": np.array(disp),
-                "frame_vel_ms": np.array(vel), "actuator_N": np.asarray(actuator_N, dtype=float).copy(),
+        lay, o = entry.layout, entry.layout.base
+        acc, disp, vel = np.empty((1, lay.n_acc)), np.empty((1, lay.n_p)), np.empty((1, lay.n_p))
+        # (the pantographs' DOFs only: the modal solver's state reads its catenary DOFs from the modes)
+        readings(np.asarray(st.u[o:], dtype=float)[None], np.asarray(st.v[o:], dtype=float)[None],
+                 np.asarray(st.a[o:], dtype=float)[None], lay.lo, lay.n, lay.acc_rows, lay.acc_pan, lay.frame,
+                 acc, disp, vel)
+        acc = acc[0]
+        return {"force_N": lam - entry.mass * acc, "accel_ms2": acc, "frame_disp_m": disp[0],
+                "frame_vel_ms": vel[0], "actuator_N": np.asarray(actuator_N, dtype=float).copy(),
                 "contact_N": lam.copy()}
 
     # ---- bandwidth and noise
@@ -137,3 +137,31 @@ class Sensing:
             up.append(wp.weights_v @ st.u[wp.dofs_v])
             vel.append(wp.weights_v @ st.v[wp.dofs_v])
         return np.array(up), np.array(vel)
+
+
+class SensorLayout:
+    """The sensors of a system's pantographs packed for :func:`pcenv.envs.batch_jit.readings`:
+    per pantograph its first DOF ``lo`` (counted from ``base``) and DOF count ``n``, its frame's
+    uplift row (``frame``, padded to the longest pantograph); per accelerometer (one per
+    collector, in order) its row (``acc_rows``, padded) and pantograph (``acc_pan``). ``base``
+    (default: the first pantograph's first DOF) is where the state arrays passed to it start."""
+
+    def __init__(self, pans, base: int | None = None):
+        base = min(p.off for p in pans) if base is None else int(base)
+        self.base = base
+        m = max(p.n for p in pans)
+        self.n_p = len(pans)
+        self.lo = np.array([p.off - base for p in pans], dtype=np.int64)
+        self.n = np.array([p.n for p in pans], dtype=np.int64)
+        self.frame = np.zeros((self.n_p, m))
+        rows, owner = [], []
+        for i, p in enumerate(pans):
+            self.frame[i, :p.n] = p.frame
+            for r in np.atleast_2d(p.rows):
+                row = np.zeros(m)
+                row[:p.n] = r
+                rows.append(row)
+                owner.append(i)
+        self.acc_rows = np.array(rows).reshape(len(rows), m)
+        self.acc_pan = np.array(owner, dtype=np.int64)
+        self.n_acc = len(rows)

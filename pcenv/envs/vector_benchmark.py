@@ -6,7 +6,10 @@ control steps with zero actions, then timed over 100 more (``env`` rate: copy-st
 times the vector steps); then reset and stepped the same 20 steps again, and the same batch's kernel
 alone is called 100 times with the same (zero) forces (``kernel`` rate). Three such rounds
 alternate and the best of each is kept. Every N is timed over the same part of the episode. ``env / kernel`` is the share of a step the physics takes (1: the Python and numpy
-around it cost nothing). Memory per copy: the batch's arrays and the episode records.
+around it cost nothing), from timings seconds apart; ``kernel share`` measures the same share inside
+the environment's own steps (the kernel call timed within each step; the median over the rounds),
+which a machine whose speed drifts between the two timings does not move. Memory per copy: the
+batch's arrays and the episode records.
 """
 
 from __future__ import annotations
@@ -35,25 +38,42 @@ def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False,
     n_calls = 20 if quick else TIMED_STEPS
     a = np.zeros(venv.action_space.shape, dtype=np.float32)
     batch, rows = u._batch, np.arange(n_copies)
+    run = batch.run
+    inside = [0.0]
+
+    def timed_run(r):  # the kernel's own time inside the environment's steps
+        t = time.perf_counter()
+        try:
+            return run(r)
+        finally:
+            inside[0] += time.perf_counter() - t
+
     env_s = kernel_s = float("inf")
+    shares = []
     for _ in range(1 if quick else rounds):
         for timed in ("env", "kernel"):
             venv.reset(seed=0)
             for _ in range(WARMUP_STEPS):
                 venv.step(a)
             batch.f_extra[:] = 0.0  # (action 0: the actuator's force is 0)
-            t0 = time.perf_counter()
             if timed == "env":
+                inside[0] = 0.0
+                batch.run = timed_run
+                t0 = time.perf_counter()
                 for _ in range(n_calls):
                     venv.step(a)
-                env_s = min(env_s, time.perf_counter() - t0)
+                dt = time.perf_counter() - t0
+                del batch.run
+                env_s = min(env_s, dt)
+                shares.append(inside[0] / dt)
             else:
+                t0 = time.perf_counter()
                 for _ in range(n_calls):
                     batch.run(rows)
                 kernel_s = min(kernel_s, time.perf_counter() - t0)
     row = {"id": env_id, "n_envs": n_copies, "threads": threads, "calls": n_calls,
            "env_steps_per_s": n_copies * n_calls / env_s, "kernel_steps_per_s": n_copies * n_calls / kernel_s,
-           "bytes_per_copy": u.nbytes / n_copies}
+           "kernel_share": float(np.median(shares)), "bytes_per_copy": u.nbytes / n_copies}
     row["env_over_kernel"] = row["env_steps_per_s"] / row["kernel_steps_per_s"]
     venv.close()
     return row
@@ -76,11 +96,12 @@ def batched_rates(ids=IDS, sizes=SIZES, threads=(1, 2), quick: bool = False, pro
 
 def format_batched(rows: list[dict], single: dict | None = None) -> str:
     """Markdown table; ``single``: {id: steps/s of the single environment} for the last column."""
-    lines = ["| id | copies | threads | env steps/s | kernel steps/s | env / kernel | vs single env | MB per copy |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = ["| id | copies | threads | env steps/s | kernel steps/s | env / kernel | kernel share of a step | "
+             "vs single env | MB per copy |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         vs = f"{r['env_steps_per_s'] / single[r['id']]:.2f}x" if single and r["id"] in single else ""
         lines.append(f"| {r['id']} | {r['n_envs']} | {r['threads']} | {r['env_steps_per_s']:,.0f} | "
-                     f"{r['kernel_steps_per_s']:,.0f} | {r['env_over_kernel']:.3f} | {vs} | "
+                     f"{r['kernel_steps_per_s']:,.0f} | {r['env_over_kernel']:.3f} | {r['kernel_share']:.3f} | {vs} | "
                      f"{r['bytes_per_copy'] / 1e6:.2f} |")
     return "\n".join(lines)

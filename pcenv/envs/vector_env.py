@@ -8,8 +8,9 @@ its environments: ``seed + i``, or a list of seeds), and its state is loaded int
 :class:`pcenv.solver.modal.batch.ModalBatch`. A step advances every copy in one call of the
 compiled kernel (``threads`` hands the copies out to that many threads), with the actuator before
 it and the record, reward and mean force after it compiled too (:mod:`pcenv.envs.batch_jit`, where
-every sum of a step's samples has fewer than eight terms), and sensors, noise, observation and
-``info`` as numpy over the copies (:mod:`pcenv.envs.batch`). Copy i gives the numbers of a single
+every sum of a step's samples has fewer than eight terms); without sensor low-pass (the default) the
+sensors, noise, histories and observation are one compiled pass as well (``observe``), otherwise
+numpy over the copies (:mod:`pcenv.envs.batch`); ``info`` is numpy. Copy i gives the numbers of a single
 environment reset with copy i's seed and stepped with copy i's actions, to the bit
 (``tests/envs/test_vector_env.py``).
 
@@ -33,7 +34,7 @@ from gymnasium.vector.utils import batch_space
 from pcenv.config.loader import ArgumentError
 from pcenv.envs.actuator import action_to_command_N
 from pcenv.envs.batch import BatchActuator, BatchSensing, NoiseStreams, reward_terms_batch, total_reward_batch
-from pcenv.envs.batch_jit import SEQUENTIAL_MAX, mean_over_steps, record, reward
+from pcenv.envs.batch_jit import SEQUENTIAL_MAX, clip_actions, mean_over_steps, observe, record, reward
 from pcenv.envs.episode import episode_metrics, positions_m
 from pcenv.envs.pantograph_env import DoublePantographEnv, PantographEnv, PantographLiteEnv, _short
 from pcenv.envs.reward import REWARD_TERMS, SIGMA_SHARE, reward_terms
@@ -263,6 +264,10 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             raise ArgumentError("actions", _short(actions), f"has dtype {raw.dtype}: {allowed}")
         if raw.shape != (B, n):
             raise ArgumentError("actions", f"an array of shape {raw.shape}", allowed)
+        if raw.dtype == np.float32 or raw.dtype == np.float64:  # (SB3's and most callers' actions)
+            out = np.empty((B, n))
+            if clip_actions(raw, out):
+                return out
         finite = np.isfinite(raw)
         bad = np.zeros(0, dtype=bool) if finite.all() else ~finite[rows].all(axis=1)
         if bad.any():
@@ -295,7 +300,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         infos: dict = {}
         if rows.size:
             self._advance(a, rows, obs, rewards, terminated, truncated, infos)
-        for b in np.flatnonzero(resetting).tolist():
+        for b in (np.flatnonzero(resetting).tolist() if rows.size < B else ()):
             o, info = self._reset_copy(b, None, {})
             obs[b] = o
             infos = self._add_reset_info(infos, info, b)
@@ -391,10 +396,13 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         else:
             P, PD, PDD = out.p[sel, -1], out.pd[sel, -1], out.pdd[sel, -1]
             last_Fc, last_act = lam[:, -1], act[:, -1]
-        true = sense.sense(P, PD, PDD, last_Fc, last_act)
-        if not sensing.filtering:
-            for g in self._filt:
-                self._filt[g][sel] = true[g]
+        # every copy completed its steps, no low-pass: the end of the step in one compiled pass (below)
+        compiled_end = fast and not sensing.filtering
+        if not compiled_end:
+            true = sense.sense(P, PD, PDD, last_Fc, last_act)
+            if not sensing.filtering:
+                for g in self._filt:
+                    self._filt[g][sel] = true[g]
         self._k[sel] += 1
         k_now = self._k[sel]
         term = ~ok
@@ -439,24 +447,36 @@ class PantographVectorEnv(gym.vector.VectorEnv):
                 terms[name][k] = t_b[name]
         rewards[sel] = total if fast else total_reward_batch(terms)
         # noise, histories, observation
-        meas = sense.measure(self._filt, sel, self._noise.take(sel))
-        self._prev[sel] = a[sel]
-        if env.action_history_len:
-            self._act_hist[sel, 1:] = self._act_hist[sel, :-1].copy()
-            self._act_hist[sel, 0] = a[sel]
         t_now = batch.step[sel] * batch.dt_s  # (the stepper's t_s)
-        x = np.stack(positions_m(self._speed_m_s[sel], t_now, env.start_m, env.offsets_m), axis=1)
-        sin, cos = sense.span_phase(x)
         n = rows.size
-        sig = {**meas, "speed_kmh": self._speed_kmh[sel, None], "span_sin": sin, "span_cos": cos,
-               "ft_hist": self._ft_hist[sel].reshape(n, -1), "act_hist": self._act_hist[sel].reshape(n, -1),
-               "contact_N": true["contact_N"]}
-        if sensing.wire:
-            sig["wire_uplift_m"], sig["wire_vel_ms"] = self._wire(rows, t_now)
-        obs[sel] = sense.observation(sig)
-        if env.history_len:
-            self._ft_hist[sel, 1:] = self._ft_hist[sel, :-1].copy()
-            self._ft_hist[sel, 0] = meas["force_N"]
+        if compiled_end:
+            z = self._noise.take(sel)
+            wire = self._wire(rows, t_now) if sensing.wire else (np.empty((n, 0)), np.empty((n, 0)))
+            x = np.empty((n, n_p))
+            lay, f = sense.layout, self._filt
+            observe(rows, P, PD, PDD, last_Fc, last_act, a[sel], lay.lo, lay.n, lay.acc_rows, lay.acc_pan, lay.frame,
+                    sense.mass, f["force_N"], f["accel_ms2"], f["frame_disp_m"], f["frame_vel_ms"], f["actuator_N"],
+                    z, sensing.noise_std, sense.noise_grp, sense.noise_idx, self._speed_m_s, self._speed_kmh, t_now,
+                    float(env.start_m), sense.offsets, float(sensing.span_m), self._ft_hist, self._act_hist, wire[0],
+                    wire[1], sense.code, sense.index, sensing.scale, sensing.low, sensing.high, self._prev, x, obs)
+            true = {"contact_N": last_Fc, "actuator_N": last_act}
+        else:
+            meas = sense.measure(self._filt, sel, self._noise.take(sel))
+            self._prev[sel] = a[sel]
+            if env.action_history_len:
+                self._act_hist[sel, 1:] = self._act_hist[sel, :-1].copy()
+                self._act_hist[sel, 0] = a[sel]
+            x = np.stack(positions_m(self._speed_m_s[sel], t_now, env.start_m, env.offsets_m), axis=1)
+            sin, cos = sense.span_phase(x)
+            sig = {**meas, "speed_kmh": self._speed_kmh[sel, None], "span_sin": sin, "span_cos": cos,
+                   "ft_hist": self._ft_hist[sel].reshape(n, -1), "act_hist": self._act_hist[sel].reshape(n, -1),
+                   "contact_N": true["contact_N"]}
+            if sensing.wire:
+                sig["wire_uplift_m"], sig["wire_vel_ms"] = self._wire(rows, t_now)
+            obs[sel] = sense.observation(sig)
+            if env.history_len:
+                self._ft_hist[sel, 1:] = self._ft_hist[sel, :-1].copy()
+                self._ft_hist[sel, 0] = meas["force_N"]
         # info, vector format
         fc = true["contact_N"].reshape(n, n_p, nc)
         mean_F = np.empty((n, n_p))

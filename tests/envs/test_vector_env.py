@@ -103,6 +103,14 @@ def test_privileged_observation_filters_noise_and_a_rate_limit():
             actuator=dict(rate_limit_N_s=20000.0, delay_s=0.003), **SHORT["pcenv/Pantograph-v0"])
 
 
+def test_privileged_observation_without_low_pass_and_histories_in_the_compiled_end_of_a_step():
+    """No sensor low-pass: the end of a step is one compiled pass (batch_jit.observe), here with
+    every kind of observation entry it gathers: the true contact force and the wire's uplift and
+    velocity (privileged), force and action histories, noise on every sensed group."""
+    compare("pcenv/Pantograph-v0", 3, seed=8, observation="privileged", history_len=3, action_history_len=2,
+            sensor_noise_scale=3.0, **SHORT["pcenv/Pantograph-v0"])
+
+
 def test_episodes_with_and_without_a_running_surface_profile():
     """Some draws give no bump (no profile at all), others one: the batch holds any episode's table."""
     compare("pcenv/PantographLite-v0", 4, seed=0, surface_irregularity=dict(n_bumps=[0, 1], bump_height_m=0.005),

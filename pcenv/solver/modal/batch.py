@@ -121,8 +121,7 @@ flush_if_changed("modal_batch", [run_batch],
 
 _RUN_BATCH = FastCall(run_batch)  # (the dispatcher's type resolution costs more than a small batch's step)
 
-CHUNKS_PER_THREAD = 4  # copies are handed out in up to this many chunks per thread (their costs differ) ...
-MIN_CHUNK = 4  # ... of at least this many copies where there are enough (a hand-over costs some 30 us)
+MIN_CHUNK = 4  # copies per hand-out where there are enough (a hand-out costs some 5-30 us)
 
 
 def _share(pool, threads: int, tasks) -> None:
@@ -130,11 +129,18 @@ def _share(pool, threads: int, tasks) -> None:
     (this one and ``threads - 1`` of ``pool``), each taking the next chunk of copies until none is
     left; the kernel releases the GIL while it runs."""
     n_rows = sum(rows.size for rows, _ in tasks)
-    n_parts = min(CHUNKS_PER_THREAD * threads, max(threads, n_rows // MIN_CHUNK))
     chunks = []
     for rows, args in tasks:
-        k = max(1, min(rows.size, round(n_parts * rows.size / n_rows)))
-        chunks += [(part, args) for part in np.array_split(rows, k)]
+        # guided: each hand-out a half of what is left per thread (at least MIN_CHUNK copies), so the
+        # last hand-outs are small and the threads finish together (equal chunks left a thread idle
+        # for most of a chunk at the end: 1.12-1.40 times one core's rate, against 1.49-1.61, N = 64)
+        share = rows.size * threads / n_rows  # this batch's part of the threads (several batches: less)
+        i = 0
+        while i < rows.size:
+            left = rows.size - i
+            k = max(min(MIN_CHUNK, left), -(-left // max(1, round(2 * share))))
+            chunks.append((rows[i:i + k], args))
+            i += k
     parts = iter(chunks)
     lock = threading.Lock()
 
