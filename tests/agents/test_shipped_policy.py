@@ -14,7 +14,8 @@ PLAIN_SAC = POLICIES / "pantograph-v0-head-sac-seed0" / "final_model.zip"
 DOUBLE = POLICIES / "doublepantograph-v0-head-residual-sac" / "seed0" / "final_model.zip"
 PPO = POLICIES / "pantograph-v0-head-residual-ppo" / "seed0" / "final_model.zip"
 PPO_256 = POLICIES / "pantograph-v0-head-residual-ppo-net256" / "seed0" / "final_model.zip"
-PPO_LIN = POLICIES / "pantograph-v0-head-residual-ppo-lin" / "seed0" / "final_model.zip"
+# (seed 0 of the linear-rate set ships its 800k checkpoint, picked on validation episodes: docs/agents.md)
+PPO_LIN = POLICIES / "pantograph-v0-head-residual-ppo-lin" / "seed0" / "model_800000_steps.zip"
 
 
 def _rows(res, name):
