@@ -153,8 +153,8 @@ class BatchSensing:
         e = sensing.entries
         self.code = np.array([SOURCE_CODES[x.source] for x in e], dtype=np.int64)
         self.index = np.array([x.index for x in e], dtype=np.int64)
-        groups = {g: i for i, g in enumerate(SENSOR_GROUPS)}
-        self.noise_grp = np.array([groups[g] for g, _ in sensing.noise_slots], dtype=np.int64)
+        # (a noisy entry's group by its source code: observe keeps the sensed groups' signals by code)
+        self.noise_grp = np.array([SOURCE_CODES[g] for g, _ in sensing.noise_slots], dtype=np.int64)
         self.noise_idx = np.array([i for _, i in sensing.noise_slots], dtype=np.int64)
         self.offsets = np.array(sensing.offsets_m, dtype=float)
 

@@ -14,6 +14,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from pcenv.envs.observation import SENSOR_GROUPS
+
 SEQUENTIAL_MAX = 7  # terms of a sum that numpy adds in order
 
 
@@ -166,10 +168,11 @@ def readings(P, PD, PDD, lo, n, acc_rows, acc_pan, frame, acc, disp, vel):
         _readings(P, PD, PDD, b, lo, n, acc_rows, acc_pan, frame, acc, disp, vel, b)
 
 
-# the signals an observation entry may read (``ObsEntry.source``), by code
-SOURCE_CODES = {"force_N": 0, "accel_ms2": 1, "frame_disp_m": 2, "frame_vel_ms": 3, "actuator_N": 4,
-                "speed_kmh": 5, "span_sin": 6, "span_cos": 7, "ft_hist": 8, "act_hist": 9, "contact_N": 10,
-                "wire_uplift_m": 11, "wire_vel_ms": 12}
+# the signals an observation entry may read (``ObsEntry.source``), by code: the sensed groups
+# (observation.SENSOR_GROUPS, in its order) first, as observe keeps their signals in rows 0-4
+SOURCE_CODES = {g: i for i, g in enumerate(SENSOR_GROUPS)}
+SOURCE_CODES.update({"speed_kmh": 5, "span_sin": 6, "span_cos": 7, "ft_hist": 8, "act_hist": 9, "contact_N": 10,
+                     "wire_uplift_m": 11, "wire_vel_ms": 12})
 
 
 @njit(cache=True)

@@ -59,11 +59,13 @@ def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False,
             if timed == "env":
                 inside[0] = 0.0
                 batch.run = timed_run
-                t0 = time.perf_counter()
-                for _ in range(n_calls):
-                    venv.step(a)
-                dt = time.perf_counter() - t0
-                del batch.run
+                try:
+                    t0 = time.perf_counter()
+                    for _ in range(n_calls):
+                        venv.step(a)
+                    dt = time.perf_counter() - t0
+                finally:
+                    del batch.run
                 env_s = min(env_s, dt)
                 shares.append(inside[0] / dt)
             else:

@@ -135,10 +135,11 @@ def _share(pool, threads: int, tasks) -> None:
         # last hand-outs are small and the threads finish together (equal chunks left a thread idle
         # for most of a chunk at the end: 1.12-1.40 times one core's rate, against 1.49-1.61, N = 64)
         share = rows.size * threads / n_rows  # this batch's part of the threads (several batches: less)
+        n_div = max(1, round(2 * share))  # hand-outs per what is left
         i = 0
         while i < rows.size:
             left = rows.size - i
-            k = max(min(MIN_CHUNK, left), -(-left // max(1, round(2 * share))))
+            k = max(min(MIN_CHUNK, left), -(-left // n_div))
             chunks.append((rows[i:i + k], args))
             i += k
     parts = iter(chunks)
