@@ -10,6 +10,7 @@ from pcenv.config.bundled import load_scenario
 from pcenv.simulation import build_system
 from pcenv.solver.modal import ModalStepper
 from pcenv.solver.reference import ReferenceStepper
+from pcenv.solver.system import _in_plane
 
 # en50318 made 3D (stagger and lateral wire DOFs) and coarse, so the wire meets the strips off-centre
 LINE_3D = ["catenary.mesh.element_length_m=1.0", "catenary.stagger_m=0.2", "catenary.mesh.lateral=true",
@@ -96,6 +97,76 @@ def test_friction_follows_the_relative_sliding_velocity():
     np.testing.assert_allclose(w[dofs == c.dof_offset + 2], e[0])
     np.testing.assert_allclose(w[dofs == c.dof_offset + 3], e[2])
     np.testing.assert_allclose(np.sort(w[np.isin(dofs, wp.dofs_w)]), np.sort(-e[2] * wp.weights_w))
+
+
+@pytest.mark.parametrize("pantograph, normal", [("hybrid", "undeformed"), ("hybrid", "deformed"),
+                                                ("rigid", "deformed")])
+def test_the_modal_kernel_slides_along_the_relative_velocity_as_the_reference(pantograph, normal):
+    """The modal kernel's friction direction and row against the reference's, in a state where
+    the wire moves along all three axes (random modal velocities) and the strip too: the same
+    direction (the wire's velocity at the point from its modes, the strip's rows, the train
+    speed, the tangent plane of the normal, deformed in a rolled state), the same row (to the
+    kernel's surface tables, linear across the strip)."""
+    from pcenv.solver.modal import contact as mc
+    from pcenv.solver.modal import kernel as kern
+
+    sy = _system(pantograph, normal, ["catenary.mesh.axial=true", "pantograph.friction_coefficient=0.2"])
+    sy.set_speed(36.0)  # 10 m/s: the wire's and strip's velocities below turn the direction visibly
+    st = ModalStepper(sy, 1e-3, cutoff_hz=80.0)
+    u = sy.initial_state()
+    if normal == "deformed":  # rolled by -THETA, which presses the wire's side of the strip harder
+        u = 2.0 * u - _rolled_state(sy, pantograph)
+    n_cat = sy.catenary.n_dof
+    nm, npan = st.model.n_modes, sy.n_dof - n_cat
+    rng = np.random.default_rng(3)
+    qd = rng.normal(size=nm) * 0.05
+    pd = rng.normal(size=npan) * 0.5
+    # (the few axial modes below the cut-off: scaled so that the wire's axial rate is 0.5 m/s)
+    wp = sy.catenary.wire_point(sy.collector_x(sy.collectors[0], 0.0))
+    ax = slice(st._mod.type_m0[4], st._mod.type_m0[4] + st._mod.type_width[4])
+    st._st.qd[:] = qd
+    qd[ax] *= 0.5 / abs(wp.weights_u @ st.catenary_value(wp.dofs_u, 1))
+    st._st.qd[:] = qd
+    wk = st._wk
+    c = sy.collectors[0]
+    x = sy.collector_x(c, 0.0)
+    assert np.all(u[wp.dofs_w] == 0.0)  # the kernel's state below has no wire displacement: the same point
+    # the penetration in state u (the reference's h = r - penetration), as the kernel's contact force
+    lam = 0.0
+    if normal == "deformed":
+        q = u[c.dof_offset:c.dof_offset + c.n_dof]
+        geo0 = _in_plane(sy.pantographs[0].contact_geometry(c.index, sy._lateral(c, x, u, wp), q))
+        d, w, off = sy._approach(0, geo0, x, wp, u)
+        lam = c.k_c * float(w @ u[d] + off)
+        assert lam > 0.0
+    ne, off, e, xi, h_c, code = kern.geometry(0, x, np.zeros(nm), u[n_cat:], True, lam, st._cat, st._mod, st._col,
+                                              wk.ent_node[0], wk.ent_type[0], wk.ent_w[0], wk.prow_all[0], wk.rows,
+                                              wk.normal, wk.dn, np.full(5, -2.0))
+    assert code == 0
+    slide = np.zeros(3)
+    live = np.ones_like(st._st.live)  # every block moving (qd above)
+    mc.sliding_direction(0, e, xi, sy.speed_m_s, qd, pd, live, st._cat, st._mod, st._col, wk.rows, wk.normal, slide)
+    v = np.zeros(sy.n_dof)
+    for dofs in (wp.dofs_u, wp.dofs_v, wp.dofs_w):
+        v[dofs] = st.catenary_value(dofs, 1)
+    v[n_cat:] = pd
+    assert abs(wp.weights_u @ v[wp.dofs_u]) == pytest.approx(0.5)  # the wire's axial rate counts (m/s)
+    ref = sy.sliding_direction(0, x, u, v)
+    # (the kernel's strip rows are its surface table's, linear across the strip: up to 1e-4 relative)
+    np.testing.assert_allclose(slide, ref, atol=1e-6)
+    assert abs(ref[2]) > 5e-3  # it slides sideways
+    if normal == "deformed":
+        assert abs(ref[1]) > 1e-5  # the tilted tangent plane takes a vertical part
+    # the row g: e . rows on the strip, -e on the wire's point, as the reference's sliding vector
+    grow, g_node, g_type, g_w = np.zeros(wk.grow.shape[1]), np.zeros(10, np.int64), np.zeros(10, np.int64), np.zeros(10)
+    ng = mc.friction_row(0, e, xi, slide, st._cat, st._col, wk.rows, grow, g_node, g_type, g_w, True, True)
+    dofs, w = sy.sliding_vector(0, x, u, v)
+    got = {int(st._cat.node_dof[g_node[i], g_type[i]]): g_w[i] for i in range(ng)}
+    got.update({c.dof_offset + i: grow[i] for i in range(c.n_dof) if grow[i] != 0.0})
+    want = {int(d): float(wi) for d, wi in zip(dofs, w)}
+    assert set(got) == set(want)
+    for d in want:
+        assert got[d] == pytest.approx(want[d], rel=1e-4, abs=1e-6)
 
 
 def _energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> tuple[float, float]:

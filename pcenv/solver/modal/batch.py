@@ -59,7 +59,7 @@ class Outputs(NamedTuple):
 
 @njit(cache=True, fastmath=FM, _nrt=False, inline="always")
 def _state(s, b):
-    return State(s.q[b], s.qd[b], s.qdd[b], s.p[b], s.pd[b], s.pdd[b], s.fnl_m[b], s.fnl_p[b], s.fex_m_prev[b],
+    return State(s.q[b], s.qd[b], s.qdd[b], s.p[b], s.pd[b], s.pdd[b], s.fnl_m[b], s.fnl_p[b],
                  s.fex_p_prev[b], s.lam_c[b], s.lam_d[b], s.act_d[b], s.last_d[b], s.counters[b], s.normal[b],
                  s.rate_d[b], s.next_d[b], s.live[b])
 
@@ -67,12 +67,14 @@ def _state(s, b):
 @njit(cache=True, fastmath=FM, _nrt=False, inline="always")
 def _work(w, b):
     return Work(w.phic[b], w.prow_all[b], w.ent_node[b], w.ent_type[b], w.ent_w[b], w.n_ent[b], w.offs[b],
-                w.rows[b], w.normal[b], w.q_pred[b], w.p_pred[b], w.rhs_m[b], w.rhs_p[b], w.fex_m[b], w.fex_p[b],
+                w.rows[b], w.normal[b], w.q_pred[b], w.p_pred[b], w.rhs_m[b], w.rhs_p[b], w.fex_p[b],
                 w.cand[b], w.alist[b], w.s_pred[b], w.s_cur[b], w.G[b], w.kap[b], w.sig[b], w.o_all[b], w.act[b],
                 w.act_new[b], w.seen[b], w.lam[b], w.lhs[b], w.bvec[b], w.x_all[b], w.v_pred[b], w.sm[b], w.gm[b],
                 w.lat_c[b], w.ypan[b], w.yvel[b], w.pv_pred[b], w.f_n[b], w.f_k[b], w.look[b], w.look_s[b],
                 w.look_sd[b], w.u_src[b], w.u_w[b], w.dn[b], w.f_on[b], w.f_h[b], w.fv_node[b], w.fv_type[b],
-                w.fv_w[b], w.fv_n[b], w.vrow[b], w.phiv[b], w.yv[b], w.yvv[b], w.fidx[b])
+                w.fv_w[b], w.fv_n[b], w.vrow[b], w.phiv[b], w.yv[b], w.yvv[b], w.fidx[b],
+                w.slide[b], w.grow[b], w.frow[b], w.g_node[b], w.g_type[b], w.g_w[b], w.g_n[b], w.phig[b],
+                w.phif[b], w.g_blk[b])
 
 
 @njit(cache=True, fastmath=FM, _nrt=False, nogil=True)

@@ -8,6 +8,7 @@ import numpy as np
 from numba import njit
 
 from pcenv.solver.modal.ops import FM, dot, row_dot
+from pcenv.solver.system import SLIP_REG_M_S
 
 ERR_OFF_STRIP, ERR_OFF_LINE = 4, 5
 
@@ -220,6 +221,72 @@ def geometry(j, x, q, p, use_state, lam_j, line, modes, cols, ent_node, ent_type
     if use_state and normal[2] != 0.0:
         offset += normal[2] * (dz - (dot(rows[2], p[off:off + nl]) - wire_w))
     return n_ent, offset, e, xi, h_c, 0
+
+
+@njit(cache=True, fastmath=FM)
+def wire_rate(e, a0, N0, N1, N2, N3, qd, type_m0, type_width, type_ptr, phi_rows):
+    """The wire's velocity along DOF type a0 (0: vertical, 2: lateral) at a point of element e
+    (Hermite shapes N), from its modes (the quasi-static residual has none)."""
+    return (N0 * row_dot(e, a0, qd, type_m0, type_width, type_ptr, phi_rows)
+            + N1 * row_dot(e, a0 + 1, qd, type_m0, type_width, type_ptr, phi_rows)
+            + N2 * row_dot(e + 1, a0, qd, type_m0, type_width, type_ptr, phi_rows)
+            + N3 * row_dot(e + 1, a0 + 1, qd, type_m0, type_width, type_ptr, phi_rows))
+
+
+@njit(cache=True, fastmath=FM, _nrt=False)
+def sliding_direction(j, e, xi, speed, qd, pd, live, line, modes, cols, rows, normal, out):
+    """Collector j's friction direction (pcenv.solver.system.CoupledSystem.sliding_direction)
+    into out (3,): the relative velocity of the strip's material point at the contact (train
+    speed along X plus its rows times the collectors' velocity pd) and the wire's point (element e
+    at xi, its modal velocity qd; ``live``: the blocks of modes not at rest, the others have
+    none), in the contact's tangent plane, over sqrt(|v_t|^2 + reg^2)."""
+    off, nl = cols.dof_off[j], cols.n_dof[j]
+    r0 = dot(rows[0, :nl], pd[off:off + nl]) + speed
+    r1 = dot(rows[1, :nl], pd[off:off + nl])
+    r2 = dot(rows[2, :nl], pd[off:off + nl])
+    type_m0, type_width, type_ptr, phi_rows = modes.type_m0, modes.type_width, modes.type_ptr, modes.phi_rows
+    N0, N1, N2, N3 = hermite_shapes(xi, line.x_m[e + 1] - line.x_m[e])
+    type_blk = modes.type_blk
+    if (normal[0] != 0.0 or normal[2] != 0.0) and live[type_blk[0]]:  # (a vertical normal takes it out anyway)
+        r1 -= wire_rate(e, 0, N0, N1, N2, N3, qd, type_m0, type_width, type_ptr, phi_rows)
+    if line.has_lateral and live[type_blk[2]]:
+        r2 -= wire_rate(e, 2, N0, N1, N2, N3, qd, type_m0, type_width, type_ptr, phi_rows)
+    if line.has_axial and live[type_blk[4]]:
+        r0 -= ((1.0 - xi) * row_dot(e, 4, qd, type_m0, type_width, type_ptr, phi_rows)
+               + xi * row_dot(e + 1, 4, qd, type_m0, type_width, type_ptr, phi_rows))
+    rn = normal[0] * r0 + normal[1] * r1 + normal[2] * r2
+    r0 -= rn * normal[0]
+    r1 -= rn * normal[1]
+    r2 -= rn * normal[2]
+    scale = 1.0 / np.sqrt(r0 * r0 + r1 * r1 + r2 * r2 + SLIP_REG_M_S * SLIP_REG_M_S)
+    out[0] = r0 * scale
+    out[1] = r1 * scale
+    out[2] = r2 * scale
+
+
+@njit(cache=True, fastmath=FM, _nrt=False)
+def friction_row(j, e, xi, slide, line, cols, rows, grow, g_node, g_type, g_w, transverse_v, transverse_w):
+    """Collector j's friction row g (pcenv.solver.system.CoupledSystem.sliding_vector) along the
+    direction ``slide``: e . rows on the strip's DOFs (``grow``), -e on the wire's point: its
+    axial entries, and its vertical and lateral ones where e has a part and ``transverse_v``,
+    ``transverse_w`` allow them. Returns the number of wire entries."""
+    for i in range(cols.n_dof[j]):
+        grow[i] = slide[0] * rows[0, i] + slide[1] * rows[1, i] + slide[2] * rows[2, i]
+    node_dof = line.node_dof
+    N0, N1, N2, N3 = hermite_shapes(xi, line.x_m[e + 1] - line.x_m[e])
+    n = 0
+    if line.has_axial and slide[0] != 0.0:
+        for i in range(2):
+            if node_dof[e + i, 4] >= 0:
+                g_node[n] = e + i
+                g_type[n] = 4
+                g_w[n] = -slide[0] * ((1.0 - xi) if i == 0 else xi)
+                n += 1
+    if transverse_v and slide[1] != 0.0:
+        n = hermite_entries(e, 0, -slide[1], N0, N1, N2, N3, node_dof, g_node, g_type, g_w, n)
+    if transverse_w and line.has_lateral and slide[2] != 0.0:
+        n = hermite_entries(e, 2, -slide[2], N0, N1, N2, N3, node_dof, g_node, g_type, g_w, n)
+    return n
 
 
 @njit(cache=True, fastmath=FM)

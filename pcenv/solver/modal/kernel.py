@@ -25,8 +25,8 @@ from pcenv.solver.modal import contact as _contact
 from pcenv.solver.modal import ops as _ops
 from pcenv.solver.modal import structs as _structs
 from pcenv.solver.jit_cache import flush_if_changed
-from pcenv.solver.modal.contact import (ERR_OFF_LINE, ERR_OFF_STRIP, geometry, hermite_entries, hermite_shapes,
-                                        residual_entry)
+from pcenv.solver.modal.contact import (ERR_OFF_LINE, ERR_OFF_STRIP, friction_row, geometry, hermite_entries,
+                                        hermite_shapes, residual_entry, sliding_direction)
 from pcenv.solver.modal.ops import (FM, axpy, dot, dot2, dot3, dot4, gram_follow, newmark, predict, predict1,
                                     predict4, project, row_axpy, row_dot, row_dots, solve_in_place, update,
                                     update_direct, update_direct4)
@@ -44,6 +44,19 @@ def contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR):
     acc = 0.0
     for ei in range(n_ent[j]):
         acc += ent_w[j, ei] * HR[d, ent_node[j, ei], ent_type[j, ei]]
+    return acc
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def force_hr(d, j, mu, n_ent, ent_node, ent_type, ent_w, g_n, g_node, g_type, g_w, HR):
+    """Dropper d's elongation per unit normal force of collector j over a step, its friction
+    (mu times the friction row g) included: the column of collector j's force in G."""
+    acc = contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
+    if mu[j] > 0.0:
+        fr = 0.0
+        for ei in range(g_n[j]):
+            fr += g_w[j, ei] * HR[d, g_node[j, ei], g_type[j, ei]]
+        acc += mu[j] * fr
     return acc
 
 
@@ -80,16 +93,104 @@ def watched(d, act_d, drop_x, xmin, xmax, window, ahead):
 
 
 @njit(cache=True, fastmath=FM, inline="always")
-def update_row(src, phic, phid, phiv, k0, k1):
-    """Modes k0:k1 of an interface's modal row: collector ``src``'s contact vector, (from the
-    number of collectors on) dropper ``src - nc``'s elongation, or (past the droppers) collector
-    ``src - nc - nd``'s follower row V0."""
+def update_row(src, phic, phif, g_blk, b, phid, phiv, k0, k1):
+    """Modes k0:k1 (block b) of an interface's modal force row: collector ``src``'s contact
+    vector, (from nc on) collector ``src - nc``'s force row with friction (its contact vector in
+    the blocks its friction row does not reach), (from 2 nc) dropper ``src - 2 nc``'s elongation,
+    or (past the droppers) collector ``src - 2 nc - nd``'s follower row V0."""
     nc, nd = phic.shape[0], phid.shape[0]
     if src < nc:
         return phic[src, k0:k1]
-    if src < nc + nd:
-        return phid[src - nc, k0:k1]
-    return phiv[src - nc - nd, k0:k1]
+    if src < 2 * nc:
+        if g_blk[src - nc, b]:
+            return phif[src - nc, k0:k1]
+        return phic[src - nc, k0:k1]
+    if src < 2 * nc + nd:
+        return phid[src - 2 * nc, k0:k1]
+    return phiv[src - 2 * nc - nd, k0:k1]
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def has_block(n, types, a0):
+    """Any of the n entries of DOF type a0's block (a0 and, below the axial type, a0 + 1)."""
+    for i in range(n):
+        if types[i] == a0 or (a0 < 4 and types[i] == a0 + 1):
+            return True
+    return False
+
+
+@njit(cache=True, fastmath=FM, _nrt=False)
+def friction_modal(i, j, row_v, modes, work):
+    """The modal part of b_i Z g_j (``row_v``: V0_i Z g_j): collector i's contact row (or its
+    follower row V0) against collector j's friction row, over the blocks both reach."""
+    gain, phig, g_n, g_type = modes.coef[3], work.phig, work.g_n, work.g_type
+    acc = 0.0
+    for a0 in (0, 2, 4):
+        m0, m1 = modes.type_m0[a0], modes.type_m0[a0] + modes.type_width[a0]
+        if m1 == m0 or not has_block(g_n[j], g_type[j], a0):
+            continue
+        if row_v:
+            if a0 == 4 or not has_block(work.fv_n[i], work.fv_type[i], a0):
+                continue
+            acc += dot3(work.phiv[i, m0:m1], phig[j, m0:m1], gain[m0:m1])
+        elif has_block(work.n_ent[i], work.ent_type[i], a0):
+            acc += dot3(work.phic[i, m0:m1], phig[j, m0:m1], gain[m0:m1])
+    return acc
+
+
+@njit(cache=True, fastmath=FM, _nrt=False)
+def friction_residual(i, j, modes, work):
+    """The residual part of b_i Z g_j."""
+    acc = 0.0
+    for ei in range(work.n_ent[i]):
+        for ej in range(work.g_n[j]):
+            acc += work.ent_w[i, ei] * work.g_w[j, ej] * residual_entry(
+                work.ent_node[i, ei], work.ent_type[i, ei], work.g_node[j, ej], work.g_type[j, ej], modes.R_node,
+                modes.reach)
+    return acc
+
+
+@njit(cache=True, fastmath=FM, _nrt=False)
+def friction_rows(j, e, xi, speed, line, modes, cols, state, work):
+    """Collector j's friction in the step: the sliding direction at the step's start, its row g
+    (strip and wire), the modal projection of g and the force rows b + mu g on the modes (phif)
+    and the strip (frow). phig and phif are written only in the blocks of modes that g reaches
+    (flagged in g_blk); elsewhere the force row is the contact's own (phic).
+
+    One simplification, by design: g's vertical and lateral entries on the wire, which come from
+    the vibration velocities alone (a few 1e-4 of the axial one at speed), are left out while
+    those modes are at rest (never forced yet). With the undeformed normal nothing else forces the
+    wire's lateral modes, and stepping 1,600 of them for a lateral force of 0.01 N std costs far
+    more than the force is worth (docs/pantographs.md); the strip keeps its whole friction force, and the
+    axial entries always count. (Not inlined: a step without friction keeps its own code.)"""
+    type_m0, type_width, type_ptr, phi_rows, type_blk = (modes.type_m0, modes.type_width, modes.type_ptr,
+                                                         modes.phi_rows, modes.type_blk)
+    slide, g_node, g_type, g_w, phig, phif = work.slide, work.g_node, work.g_type, work.g_w, work.phig, work.phif
+    live, blk, g_blk, phic = state.live, modes.blk, work.g_blk, work.phic
+    mu = cols.mu[j]
+    sliding_direction(j, e, xi, speed, state.qd, state.pd, state.live, line, modes, cols, work.rows, work.normal,
+                      slide[j])
+    ng = friction_row(j, e, xi, slide[j], line, cols, work.rows, work.grow[j], g_node[j], g_type[j], g_w[j],
+                      live[type_blk[0]], live[type_blk[2]])
+    work.g_n[j] = ng
+    for b in range(blk.shape[0]):
+        g_blk[j, b] = False
+    for i in range(ng):
+        g_blk[j, type_blk[g_type[j, i]]] = True
+    for b in range(blk.shape[0]):
+        if not g_blk[j, b]:
+            continue
+        live[b] = True
+        k0, k1 = blk[b, 0], blk[b, 1]
+        for k in range(k0, k1):
+            phig[j, k] = 0.0
+        for i in range(ng):
+            if type_blk[g_type[j, i]] == b:
+                row_axpy(g_node[j, i], g_type[j, i], g_w[j, i], phig[j], type_m0, type_width, type_ptr, phi_rows)
+        for k in range(k0, k1):
+            phif[j, k] = phic[j, k] + mu * phig[j, k]
+    for i in range(cols.n_dof[j]):
+        work.frow[j, i] = work.prow_all[j, i] + mu * work.grow[j, i]
 
 
 # ---------------------------------------------------------------------------- the step's phases
@@ -128,23 +229,19 @@ def follower_rows(j, e, xi, h_c, line, modes, cols, state, work):
 @njit(cache=True, fastmath=FM, inline="always")
 def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
     """Collector positions at the end of the step and their contact vectors in the state at its
-    start (geometry, modal projection); friction's known forces of the step. Returns an error code."""
+    start (geometry, modal projection), with friction's rows (:func:`friction_rows`) where the
+    coefficient is not zero; the known pantograph forces of the step. Returns an error code."""
     # (every field is bound once, here, as in each phase: under the fast-math flags of before, reading
     # fields inside the loops changed the compiled arithmetic in the last digit, docs/benchmarks.md)
-    x_all, fex_m, fex_p, rows, normal, lat_c = work.x_all, work.fex_m, work.fex_p, work.rows, work.normal, work.lat_c
+    x_all, fex_p, rows, normal, lat_c = work.x_all, work.fex_p, work.rows, work.normal, work.lat_c
     ent_node, ent_type, ent_w, prow_all, n_ent, offs, phic = (work.ent_node, work.ent_type, work.ent_w,
                                                               work.prow_all, work.n_ent, work.offs, work.phic)
-    q, p, lam_c, live, nrm_last = state.q, state.p, state.lam_c, state.live, state.normal
-    type_m0, type_width, type_ptr, phi_rows, type_blk = (modes.type_m0, modes.type_width, modes.type_ptr,
-                                                         modes.phi_rows, modes.type_blk)
-    col_x0, col_off, col_n, mu = cols.x0_m, cols.dof_off, cols.n_dof, cols.mu
-    has_u = line.has_axial
+    q, p, lam_c, nrm_last = state.q, state.p, state.lam_c, state.normal
+    type_m0, type_width, type_ptr, phi_rows = modes.type_m0, modes.type_width, modes.type_ptr, modes.phi_rows
+    col_x0, mu = cols.x0_m, cols.mu
     nc = col_x0.size
     for j in range(nc):
         x_all[j] = col_x0[j] + speed * t1
-    fm0 = type_m0[4]
-    fm1 = fm0 + type_width[4]  # friction acts on the axial DOFs: only those modes take it
-    fex_m[fm0:fm1] = 0.0
     for i in range(fex_p.size):  # (a slice assignment would need numba's runtime: see run_steps)
         fex_p[i] = f_extra_p[i]
     follow, dn, f_on = cols.follow, work.dn, work.f_on
@@ -160,19 +257,10 @@ def place_contacts(t1, speed, f_extra_p, line, modes, cols, state, work):
             follower_rows(j, e, xi, h_c, line, modes, cols, state, work)
         for c in range(3):
             nrm_last[j, c] = normal[c]
-        # friction: mu F_n forward on the wire (axial DOFs), backward on the collector
-        if mu[j] > 0.0 and lam_c[j] > 0.0 and has_u:
-            fr = mu[j] * lam_c[j]
-            live[type_blk[4]] = True
-            row_axpy(e, 4, fr * (1.0 - xi), fex_m, type_m0, type_width, type_ptr, phi_rows)
-            row_axpy(e + 1, 4, fr * xi, fex_m, type_m0, type_width, type_ptr, phi_rows)
-            for i in range(col_n[j]):
-                fex_p[col_off[j] + i] -= fr * rows[0, i]
-        elif mu[j] > 0.0 and lam_c[j] > 0.0:
-            for i in range(col_n[j]):
-                fex_p[col_off[j] + i] -= mu[j] * lam_c[j] * rows[0, i]
         # modal projection of the contact vector
         project(ne, ent_node[j], ent_type[j], ent_w[j], phic[j], type_m0, type_width, type_ptr, phi_rows)
+        if mu[j] > 0.0:
+            friction_rows(j, e, xi, speed, line, modes, cols, state, work)
     return 0
 
 
@@ -182,16 +270,14 @@ def predict_free_motion(hht, modes, pans, cols, state, work):
     forces (see pcenv.solver.modal.propagator), and the contacts' modal gaps and flexibility
     there (sm, gm); the modes of a block that has never been forced are at rest and skipped."""
     coef, scheme, live, blk, type_blk = modes.coef, modes.scheme, state.live, modes.blk, modes.type_blk
-    q, qd, qdd, fnl_m, fex_m_prev = state.q, state.qd, state.qdd, state.fnl_m, state.fex_m_prev
-    q_pred, v_pred, phic, sm, gm, fex_m = work.q_pred, work.v_pred, work.phic, work.sm, work.gm, work.fex_m
+    q, qd, qdd, fnl_m = state.q, state.qd, state.qdd, state.fnl_m
+    q_pred, v_pred, phic, sm, gm = work.q_pred, work.v_pred, work.phic, work.sm, work.gm
     n_ent, ent_type = work.n_ent, work.ent_type
     p, pd, pdd, fnl_p, fex_p_prev, fex_p = state.p, state.pd, state.pdd, state.fnl_p, state.fex_p_prev, work.fex_p
     fconst_p, pblk, p_pred, pv_pred, f_n, f_k, rhs_p = (pans.f_const, pans.blk, work.p_pred, work.pv_pred, work.f_n,
                                                         work.f_k, work.rhs_p)
     Phi, G0, G1, Rup, Rvp, Rap, Ap_inv = pans.Phi, pans.G0, pans.G1, pans.Rup, pans.Rvp, pans.Rap, pans.Ap_inv
     alpha = hht.alpha
-    fm0 = modes.type_m0[4]
-    fm1 = fm0 + modes.type_width[4]
     gain = coef[3]  # modal response to the end-of-step force (the interface flexibility's modal part)
     nc = n_ent.size
     for j in range(nc):
@@ -227,13 +313,6 @@ def predict_free_motion(hht, modes, pans, cols, state, work):
                     gm[i, jj] += dot3(phic[i, k0:k1], phic[jj, k0:k1], gain[k0:k1])
                     if jj != i:
                         gm[jj, i] = gm[i, jj]
-    for k in range(fm0, fm1):  # friction's known force of this step, on the axial modes
-        dq = gain[k] * fex_m[k] + coef[2, k] * fex_m_prev[k]
-        q_pred[k] += dq
-        for j in range(nc):
-            sm[j] += phic[j, k] * dq
-        if scheme != 0:
-            v_pred[k] += coef[7, k] * fex_m[k] + coef[6, k] * fex_m_prev[k]
     # the pantographs
     npan = p.size
     if pans.exact:
@@ -346,7 +425,8 @@ def select_interfaces(step, dt, cfg, modes, cols, state, work):
             # tension (N) if this step's contact forces are the last ones (what the solve adds)
             sr = s
             for j in range(nc):
-                sr -= lam_c[j] * contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
+                sr -= lam_c[j] * force_hr(d, j, cols.mu, n_ent, ent_node, ent_type, ent_w, work.g_n, work.g_node,
+                                          work.g_type, work.g_w, HR)
             # fewer skipped checks in the wake behind the collectors, where waves in flight can
             # take a dropper's tension faster than its rate and curvature tell
             n_max = wake_skip if drop_x[d] >= xmin - wake_m and drop_x[d] < xmin else max_skip
@@ -428,7 +508,7 @@ def follower_flexibility(n_i, n_x, hht, modes, pans, cols, work):
     fv_node, fv_type, fv_w, fv_n, ypan, cand = (work.fv_node, work.fv_type, work.fv_w, work.fv_n, work.ypan,
                                                 work.cand)
     gain, HR, R_dr = modes.coef[3], modes.HR, modes.R_dr
-    col_off, col_n = cols.dof_off, cols.n_dof
+    col_off, col_n, mu, prow_all = cols.dof_off, cols.n_dof, cols.mu, work.prow_all
     nc = col_n.size
     yvv = work.yvv
     for j in range(nc):  # the pantographs' response to the follower rows' forces
@@ -454,15 +534,23 @@ def follower_flexibility(n_i, n_x, hht, modes, pans, cols, work):
     for a in range(n_x, n_i):
         j, r = fidx[a] // 2, fidx[a] % 2
         o, n = col_off[j], col_n[j]
-        for i in range(nc):  # the contacts
+        for i in range(nc):  # the contacts: G[a, i] = V_a Z f_i, G[i, a] = b_i Z V_a
             acc = dot(vrow[j, r, :n], ypan[i, o:o + n])
+            m_part = 0.0
             if r == 0:
                 if pair:
-                    acc += (g00 if i == 0 else g01) if j == 0 else (g10 if i == 0 else g11)
+                    m_part = (g00 if i == 0 else g01) if j == 0 else (g10 if i == 0 else g11)
                 else:
-                    acc += follower_modal(j, i, False, modes, work)
-            G[a, i] = acc
-            G[i, a] = acc
+                    m_part = follower_modal(j, i, False, modes, work)
+            if mu[i] > 0.0:
+                oi, ni = col_off[i], col_n[i]
+                G[i, a] = dot(prow_all[i, :ni], yv[j, r, oi:oi + ni]) + m_part
+                if r == 0:
+                    m_part += mu[i] * friction_modal(j, i, True, modes, work)
+                G[a, i] = acc + m_part
+            else:
+                G[a, i] = acc + m_part
+                G[i, a] = acc + m_part
         for ii in range(nc, n_x):  # the droppers
             acc = 0.0
             if r == 0:
@@ -490,31 +578,42 @@ def interface_flexibility(n_i, n_x, hht, modes, pans, cols, work):
     part), and the pantographs' response to a unit force at each contact at the end of the step,
     y_j = scale A_p^-1 b_j (HHT) or the G1 rows (closed form; yvel: its velocity), which the
     update applies."""
-    ypan, yvel, prow_all, G = work.ypan, work.yvel, work.prow_all, work.G
+    ypan, yvel, prow_all, frow, G = work.ypan, work.yvel, work.prow_all, work.frow, work.G
     ent_node, ent_type, ent_w, n_ent = work.ent_node, work.ent_type, work.ent_w, work.n_ent
     gm, R_node, reach, cand, Gdd, HR = work.gm, modes.R_node, modes.reach, work.cand, modes.Gdd, modes.HR
     pexact, G1, pblk, Apt, scale = pans.exact, pans.G1, pans.blk, pans.Apt, hht.scale
-    col_off, col_n = cols.dof_off, cols.n_dof
+    col_off, col_n, mu = cols.dof_off, cols.n_dof, cols.mu
     nc, npan = col_n.size, ypan.shape[1]
-    for j in range(nc):
-        pantograph_response(prow_all[j], col_off[j], col_n[j], ypan[j], yvel[j], pexact, G1, pblk, Apt, scale)
+    for j in range(nc):  # the response to collector j's force: its row b, or b + mu g with friction
+        pantograph_response(frow[j] if mu[j] > 0.0 else prow_all[j], col_off[j], col_n[j], ypan[j], yvel[j],
+                            pexact, G1, pblk, Apt, scale)
+    # G[i, jj] = b_i Z f_jj: symmetric where neither has friction (f = b), else each entry its own
     for i in range(nc):
-        for jj in range(i, nc):
+        for jj in range(nc):
+            sym = mu[i] == 0.0 and mu[jj] == 0.0
+            if jj < i and sym:
+                continue
             acc = gm[i, jj] + dot(prow_all[i, :col_n[i]], ypan[jj, col_off[i]:col_off[i] + col_n[i]])
             for ei in range(n_ent[i]):
                 for ej in range(n_ent[jj]):
                     acc += ent_w[i, ei] * ent_w[jj, ej] * residual_entry(
                         ent_node[i, ei], ent_type[i, ei], ent_node[jj, ej], ent_type[jj, ej], R_node, reach)
+            if mu[jj] > 0.0:
+                acc += mu[jj] * (friction_modal(i, jj, False, modes, work) + friction_residual(i, jj, modes, work))
             G[i, jj] = acc
-            G[jj, i] = acc
+            if sym:
+                G[jj, i] = acc
     for ii in range(nc, n_x):
         d = cand[ii]
         for jj in range(nc, n_x):
             G[ii, jj] = Gdd[d, cand[jj]]
         for j in range(nc):
             acc = contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
-            G[ii, j] = acc
             G[j, ii] = acc
+            if mu[j] > 0.0:
+                acc = force_hr(d, j, mu, n_ent, ent_node, ent_type, ent_w, work.g_n, work.g_node, work.g_type,
+                               work.g_w, HR)
+            G[ii, j] = acc
     if n_i > n_x:
         follower_flexibility(n_i, n_x, hht, modes, pans, cols, work)
 
@@ -605,11 +704,12 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
     it does not carry). Returns (non-finite state, largest |p|)."""
     lam, cand, act, live, blk, phic, phid = work.lam, work.cand, work.act, state.live, modes.blk, work.phic, modes.phid
     u_src, u_w, rhs_m, rhs_p, prow_all, lat_c = work.u_src, work.u_w, work.rhs_m, work.rhs_p, work.prow_all, work.lat_c
+    phif, phig, g_blk, frow, mu = work.phif, work.phig, work.g_blk, work.frow, cols.mu
     lam_c, lam_d, act_d = state.lam_c, state.lam_d, state.act_d
     phid_m0, phid_m1, type_blk, col_off, col_n = modes.phid_m0, modes.phid_m1, modes.type_blk, cols.dof_off, cols.n_dof
     scheme, coef, c0, c1, c2, c3, c4, c5 = modes.scheme, modes.coef, hht.c0, hht.c1, hht.c2, hht.c3, hht.c4, hht.c5
     q, qd, qdd, fnl_m, q_pred, v_pred = state.q, state.qd, state.qdd, state.fnl_m, work.q_pred, work.v_pred
-    fex_m, fex_m_prev, fex_p, fex_p_prev = work.fex_m, state.fex_m_prev, work.fex_p, state.fex_p_prev
+    fex_p, fex_p_prev = work.fex_p, state.fex_p_prev
     p, pd, pdd, fnl_p = state.p, state.pd, state.pdd, state.fnl_p
     ypan, yvel, p_pred, pv_pred = work.ypan, work.yvel, work.p_pred, work.pv_pred
     pexact, Minv, MinvC, MinvK, f_k = pans.exact, pans.Minv, pans.MinvC, pans.MinvK, work.f_k
@@ -617,11 +717,12 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
     nc, nd, nm, npan = col_n.size, lam_d.size, q.size, p.size
     for j in range(nc):
         lam_c[j] = lam[j]
-    # the modal force of this step's interface forces, row by row: the contacts, then the slack
-    # droppers; up to four rows are summed on the fly in the update, more through rhs_m first
+    # the modal force of this step's interface forces, row by row: the contacts (with friction,
+    # their force rows b + mu g), then the slack droppers; up to four rows are summed on the fly in
+    # the update, more through rhs_m first
     n_u = 0
     for j in range(nc):
-        u_src[n_u] = j
+        u_src[n_u] = j if mu[j] == 0.0 else nc + j
         u_w[n_u] = lam[j]
         n_u += 1
     for d in range(nd):
@@ -632,7 +733,7 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
         lam_d[d] = lam[ii]
         act_d[d] = act[ii]
         if lam[ii] != 0.0:
-            u_src[n_u] = nc + d
+            u_src[n_u] = 2 * nc + d
             u_w[n_u] = lam[ii]
             n_u += 1
             m0, m1 = phid_m0[d], phid_m1[d]
@@ -642,7 +743,7 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
     fidx, phiv, vrow, yv, yvv = work.fidx, work.phiv, work.vrow, work.yv, work.yvv
     for a in range(n_x, n_i):  # the follower rows V0 on the wire (V1 has no wire part)
         if fidx[a] % 2 == 0 and lam[a] != 0.0:
-            u_src[n_u] = nc + nd + fidx[a] // 2
+            u_src[n_u] = 2 * nc + nd + fidx[a] // 2
             u_w[n_u] = lam[a]
             n_u += 1
     direct = n_u <= 4
@@ -653,20 +754,30 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
             if u_w[r] != 0.0:
                 if u_src[r] < nc:
                     axpy(u_w[r], phic[u_src[r]], rhs_m)
-                elif u_src[r] < nc + nd:
-                    d = u_src[r] - nc
+                elif u_src[r] < 2 * nc:  # b + mu g: the contact vector, then g where it reaches
+                    j = u_src[r] - nc
+                    axpy(u_w[r], phic[j], rhs_m)
+                    for b in range(blk.shape[0]):
+                        if g_blk[j, b]:
+                            axpy(u_w[r] * mu[j], phig[j, blk[b, 0]:blk[b, 1]], rhs_m[blk[b, 0]:blk[b, 1]])
+                elif u_src[r] < 2 * nc + nd:
+                    d = u_src[r] - 2 * nc
                     m0, m1 = phid_m0[d], phid_m1[d]
                     axpy(u_w[r], phid[d, m0:m1], rhs_m[m0:m1])
                 else:
-                    axpy(u_w[r], phiv[u_src[r] - nc - nd], rhs_m)
+                    axpy(u_w[r], phiv[u_src[r] - 2 * nc - nd], rhs_m)
     for r in range(n_u, 4):  # rows past the last: the first again, with no weight
         u_src[r] = u_src[0]
         u_w[r] = 0.0
     for i in range(npan):
         rhs_p[i] = 0.0
     for j in range(nc):
-        for i in range(col_n[j]):
-            rhs_p[col_off[j] + i] += lam[j] * prow_all[j, i]
+        if mu[j] == 0.0:
+            for i in range(col_n[j]):
+                rhs_p[col_off[j] + i] += lam[j] * prow_all[j, i]
+        else:
+            for i in range(col_n[j]):
+                rhs_p[col_off[j] + i] += lam[j] * frow[j, i]
     for a in range(n_x, n_i):
         j, r = fidx[a] // 2, fidx[a] % 2
         for i in range(col_n[j]):
@@ -683,24 +794,21 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
         k0, k1 = blk[b, 0], blk[b, 1]
         if direct and n_u <= 2:
             tot += update_direct(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                 update_row(u_src[0], phic, phid, phiv, k0, k1), update_row(u_src[1], phic, phid, phiv, k0, k1),
+                                 update_row(u_src[0], phic, phif, g_blk, b, phid, phiv, k0, k1),
+                                 update_row(u_src[1], phic, phif, g_blk, b, phid, phiv, k0, k1),
                                  u_w[0], u_w[1], q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1],
                                  c0, c1, c2, c3, c4, c5)
         elif direct:
             tot += update_direct4(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1],
-                                  update_row(u_src[0], phic, phid, phiv, k0, k1),
-                                  update_row(u_src[1], phic, phid, phiv, k0, k1),
-                                  update_row(u_src[2], phic, phid, phiv, k0, k1),
-                                  update_row(u_src[3], phic, phid, phiv, k0, k1),
+                                  update_row(u_src[0], phic, phif, g_blk, b, phid, phiv, k0, k1),
+                                  update_row(u_src[1], phic, phif, g_blk, b, phid, phiv, k0, k1),
+                                  update_row(u_src[2], phic, phif, g_blk, b, phid, phiv, k0, k1),
+                                  update_row(u_src[3], phic, phif, g_blk, b, phid, phiv, k0, k1),
                                   u_w[0], u_w[1], u_w[2], u_w[3], q[k0:k1], qd[k0:k1],
                                   qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
         else:
             tot += update(scheme, coef[3, k0:k1], coef[7, k0:k1], q_pred[k0:k1], v_pred[k0:k1], rhs_m[k0:k1],
                           q[k0:k1], qd[k0:k1], qdd[k0:k1], fnl_m[k0:k1], c0, c1, c2, c3, c4, c5)
-    fm0 = modes.type_m0[4]
-    fm1 = fm0 + modes.type_width[4]
-    for k in range(fm0, fm1):
-        fex_m_prev[k] = fex_m[k]
     bad = not np.isfinite(tot)
     pmax = 0.0
     for i in range(npan):
@@ -736,16 +844,18 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
 
 
 @njit(cache=True, fastmath=FM, inline="always")
-def contact_normals(line, modes, cols, state, work):
+def contact_normals(speed, with_slide, line, modes, cols, state, work):
     """The surface normal at each contact in the new state: the force's direction as recorded and
     as read after the call (the same as at the start of the step where neither the wire's
-    lateral motion nor the strip's shape can change it, and then not recomputed)."""
+    lateral motion nor the strip's shape can change it, and then not recomputed); with
+    ``with_slide`` (a record), friction's sliding direction there too (into work.slide)."""
     x_all, q, p, nrm_last, tab_nz, has_w = work.x_all, state.q, state.p, state.normal, cols.tab_nz, line.has_lateral
-    follow = cols.follow
+    follow, mu = cols.follow, cols.mu
     ent_node, ent_type, ent_w, prow_all, n_ent = work.ent_node, work.ent_type, work.ent_w, work.prow_all, work.n_ent
     rows, normal, lat_c = work.rows, work.normal, work.lat_c
     for j in range(x_all.size):
-        if not has_w and tab_nz[j] == 1 and not follow[j]:
+        slide = with_slide and mu[j] > 0.0
+        if not has_w and tab_nz[j] == 1 and not follow[j] and not slide:
             continue
         ne, off, e, xi, h_c, code = geometry(j, x_all[j], q, p, True, state.lam_c[j], line, modes, cols,
                                              ent_node[j], ent_type[j], ent_w[j], prow_all[j], rows, normal,
@@ -753,6 +863,9 @@ def contact_normals(line, modes, cols, state, work):
         n_ent[j] = ne
         for c in range(3):
             nrm_last[j, c] = normal[c]
+        if slide:
+            sliding_direction(j, e, xi, speed, state.qd, state.pd, state.live, line, modes, cols, rows, normal,
+                              work.slide[j])
 
 
 @njit(cache=True, fastmath=FM, inline="always")
@@ -775,9 +888,10 @@ def write_record(r, t1, all_supports, iters, line, modes, cols, state, work, rec
     for j in range(nc):
         r_x[r, j] = x_all[j]
         r_f[r, j] = lam_c[j] * nrm_last[j, 1]
-        for c in range(3):
+        for c in range(3):  # the normal force and friction along the sliding direction (contact_normals)
             r_fxyz[r, j, c] = lam_c[j] * nrm_last[j, c]
-        r_fxyz[r, j, 0] += mu[j] * max(lam_c[j], 0.0)
+            if mu[j] > 0.0:
+                r_fxyz[r, j, c] += mu[j] * lam_c[j] * work.slide[j, c]
         o, n = col_off[j], col_n[j]
         for c in range(3):
             r_acc[r, j, c] = dot(sensor[j, c, :n], pdd[o:o + n])
@@ -853,7 +967,7 @@ def run_steps(n_steps, step0, dt, speed, hht, cfg, line, modes, pans, cols, stat
         counters[2] = iters
         # nothing else in the step reads the normals: only where they are recorded or read after the call
         if recording or last:
-            contact_normals(line, modes, cols, state, work)
+            contact_normals(speed, recording, line, modes, cols, state, work)
         if recording:
             write_record(rec0 + n_rec, t1, step % sup_every[0] == 0 or last, iters, line, modes, cols, state,
                          work, rec)
@@ -861,7 +975,9 @@ def run_steps(n_steps, step0, dt, speed, hht, cfg, line, modes, pans, cols, stat
     return 0, step0 + n_steps, n_rec
 
 
-# numba keys each cached function on its own file only: an edit to the passes or the geometry the
-# step compiles in must not leave the old machine code in use (pcenv/solver/jit_cache.py)
-flush_if_changed("modal_kernel", [run_steps] + [f for f in vars(_contact).values() if hasattr(f, "_cache")],
+# numba keys each cached function on its own file only, and a cached function holds the machine code
+# of what it calls: an edit to the passes or the geometry must not leave old code in use through any
+# of the kernel's, the geometry's or the passes' functions (pcenv/solver/jit_cache.py)
+flush_if_changed("modal_kernel", [f for mod in (globals(), vars(_contact), vars(_ops)) for f in mod.values()
+                                  if hasattr(f, "_cache")],
                  [__file__, _ops.__file__, _ops._lanes.__file__, _contact.__file__, _structs.__file__])

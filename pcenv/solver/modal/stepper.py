@@ -45,7 +45,7 @@ from pcenv.solver.modal.structs import (Collectors, Hht, Line, Modes, Pantograph
                                        Work)
 from pcenv.solver.modal.surface import surface_table
 from pcenv.solver.result import RawHistory
-from pcenv.solver.system import CoupledSystem, check_time_step
+from pcenv.solver.system import SLIP_REG_M_S, CoupledSystem, check_time_step
 from pcenv.numerics.threads import single_blas_thread
 
 PROFILE_STEP_M = 5.0e-3
@@ -217,11 +217,12 @@ class ModalStepper:
         nm = md.n_modes
         npan = sy.n_dof - n_cat
         ni = 3 * nc + nd  # contacts, droppers and two follower rows per collector
+        friction = bool(np.any(self._col.mu > 0.0))
         self._q_pred, self._v_pred, self._lat_cache = np.zeros(nm), np.zeros(nm), np.full((nc, 5), -1.0)
         self._wk = Work(np.zeros((nc, nm)), np.zeros((nc, nl)), np.zeros((nc, 10), dtype=np.int64),
                     np.zeros((nc, 10), dtype=np.int64), np.zeros((nc, 10)), np.zeros(nc, dtype=np.int64),
                     np.zeros(nc), np.zeros((3, nl)), np.zeros(3), self._q_pred, np.zeros(npan), np.zeros(nm),
-                    np.zeros(npan), np.zeros(nm), np.zeros(npan), np.zeros(ni, dtype=np.int64),
+                    np.zeros(npan), np.zeros(npan), np.zeros(ni, dtype=np.int64),
                     np.zeros(ni, dtype=np.int64), np.zeros(ni), np.zeros(ni), np.zeros((ni, ni)), np.zeros(ni),
                     np.zeros(ni), np.zeros(ni), np.zeros(ni, dtype=np.bool_), np.zeros(ni, dtype=np.bool_),
                     np.zeros((self.max_iter + 1, ni), dtype=np.bool_), np.zeros(ni), np.zeros((ni, ni)),
@@ -232,7 +233,11 @@ class ModalStepper:
                     np.zeros((3, nl)), np.zeros(nc, dtype=np.bool_), np.zeros(nc), np.zeros((nc, 10), dtype=np.int64),
                     np.zeros((nc, 10), dtype=np.int64), np.zeros((nc, 10)), np.zeros(nc, dtype=np.int64),
                     np.zeros((nc, 2, nl)), np.zeros((nc if follow.any() else 0, nm)), np.zeros((nc, 2, npan)),
-                    np.zeros((nc, 2, npan)), np.full(ni, -1, dtype=np.int64))
+                    np.zeros((nc, 2, npan)), np.full(ni, -1, dtype=np.int64),
+                    np.zeros((nc, 3)), np.zeros((nc, nl)), np.zeros((nc, nl)), np.zeros((nc, 10), dtype=np.int64),
+                    np.zeros((nc, 10), dtype=np.int64), np.zeros((nc, 10)), np.zeros(nc, dtype=np.int64),
+                    np.zeros((nc if friction else 0, nm)), np.zeros((nc if friction else 0, nm)),
+                    np.zeros((nc, self._mod.blk.shape[0]), dtype=np.bool_))
         sup = cat.support_uplift_dofs
         node_of_v = {int(d): i for i, d in enumerate(md.node_dof[:, 0]) if d >= 0}
         self._sup_nodes = np.array([node_of_v[int(d)] for d in sup], dtype=np.int64)
@@ -378,7 +383,7 @@ class ModalStepper:
         self._q_pred[:] = 0.0  # blocks at rest are skipped by the kernel: no stale predictions there
         self._v_pred[:] = 0.0
         self._st = State(q0, np.zeros(nm), np.zeros(nm), p0, np.zeros(npan), np.zeros(npan), f_m.copy(), fnl_p,
-                    np.zeros(nm), np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.int64),
+                    np.zeros(npan), lam_c, lam_d, act_d.astype(np.bool_), np.zeros(nd, dtype=np.int64),
                     np.zeros(3, dtype=np.int64), np.zeros((nc, 3)), np.full(nd, np.nan),
                     np.zeros(nd, dtype=np.int64), self._live(q0, f_m))
         self.step_index = 0
@@ -463,7 +468,10 @@ class ModalStepper:
             lam = self.lam_c[j]
             rec.contact_force_N[0, j] = lam * normal[1]
             rec.contact_force_xyz_N[0, j] = lam * normal
-            rec.contact_force_xyz_N[0, j, 0] += system.pantographs[c.pantograph].friction_coefficient * max(lam, 0.0)
+            # friction along the sliding direction at rest: the train speed in the tangent plane
+            rel = np.array([system.speed_m_s, 0.0, 0.0]) - system.speed_m_s * normal[0] * normal
+            rec.contact_force_xyz_N[0, j] += (system.pantographs[c.pantograph].friction_coefficient * max(lam, 0.0)
+                                              * rel / np.sqrt(rel @ rel + SLIP_REG_M_S**2))
             sensor = system.pantographs[c.pantograph].sensor_rows(c.index)
             q = self._st.p[c.dof_offset - self.n_cat:c.dof_offset - self.n_cat + c.n_dof]
             rec.collector_disp_m[0, j] = sensor[1] @ q
@@ -527,7 +535,7 @@ class ModalStepper:
     def _modal_acceleration(self) -> np.ndarray:
         """Modal accelerations from the equations of motion (the exact scheme does not carry them)."""
         st = self._st
-        return st.fnl_m + st.fex_m_prev - self._cm * st.qd - self.model.omega2 * st.q
+        return st.fnl_m - self._cm * st.qd - self.model.omega2 * st.q
 
     def catenary_value(self, dofs, which: int) -> np.ndarray:
         """Displacement (0), velocity (1) or acceleration (2) of catenary DOFs from the modes

@@ -132,7 +132,6 @@ class State(NamedTuple):
     pdd: np.ndarray
     fnl_m: np.ndarray  # (nm,) the interface forces' modal force of the last step
     fnl_p: np.ndarray  # (np_,) ... on the pantographs
-    fex_m_prev: np.ndarray  # (nm,) known modal force (friction) of the last step
     fex_p_prev: np.ndarray  # (np_,) known pantograph force of the last step
     lam_c: np.ndarray  # (nc,) contact forces (normal)
     lam_d: np.ndarray  # (nd,) slack droppers' corrections
@@ -162,7 +161,6 @@ class Work(NamedTuple):
     p_pred: np.ndarray  # (np_,) predicted pantograph DOFs
     rhs_m: np.ndarray  # (nm,) modal interface force, when more than four rows
     rhs_p: np.ndarray  # (np_,)
-    fex_m: np.ndarray  # (nm,) known modal force of this step (friction)
     fex_p: np.ndarray  # (np_,) known pantograph force of this step
     cand: np.ndarray  # (ni,) interfaces: the dropper of each candidate
     alist: np.ndarray  # (ni,) active ones
@@ -207,6 +205,18 @@ class Work(NamedTuple):
     yv: np.ndarray  # (nc, 2, np_) the pantographs' response to a unit force along V0, V1
     yvv: np.ndarray  # (nc, 2, np_) ... its velocity (closed form)
     fidx: np.ndarray  # (ni,) 2 j + r for the follower rows among the interfaces, -1 for the others
+    # friction in the step (collectors with a coefficient mu > 0): the force row of a contact is
+    # b + mu g, g the friction row along the sliding direction at the step's start
+    slide: np.ndarray  # (nc, 3) the sliding direction (at the step's start; at its end after a record)
+    grow: np.ndarray  # (nc, nl) g on the collector's DOFs
+    frow: np.ndarray  # (nc, nl) b + mu g on them
+    g_node: np.ndarray  # (nc, 10) g's wire entries: node, DOF type, weight
+    g_type: np.ndarray
+    g_w: np.ndarray
+    g_n: np.ndarray  # (nc,)
+    phig: np.ndarray  # (nc, nm) g's modal row ((0, nm) without friction)
+    phif: np.ndarray  # (nc, nm) b + mu g's modal row ((0, nm) without friction)
+    g_blk: np.ndarray  # (nc, n_b) bool: the blocks of modes g reaches (phig, phif written there only)
 
 
 class Records(NamedTuple):

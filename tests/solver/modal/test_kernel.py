@@ -33,11 +33,15 @@ def test_small_interface_solver_matches_lapack_and_refuses_singular_systems():
     assert not solve_in_place(np.array([[np.nan]]), np.ones(1), 1)
 
 
-def test_blocks_at_rest_are_skipped_without_changing_the_result():
+@pytest.mark.parametrize("friction", [0.0, 0.2])
+def test_blocks_at_rest_are_skipped_without_changing_the_result(friction):
     """On the seed line the contact stays on the strips' flat part: the wires' lateral modes are
     never forced, stay exactly at rest and are skipped; forcing the kernel to step them gives the
-    same bits."""
-    s = load_scenario("seed-350-hybrid", SEED_QUICK)
+    same bits without friction. With friction it wakes them (by design, kernel.py:
+    friction_rows): stepped from the start, they take friction's lateral reaction on the wire, a
+    few 1e-4 of the axial one, which moves the contact forces after 0.4 s by under 1 mN
+    (measured 0.17 mN)."""
+    s = load_scenario("seed-350-hybrid", SEED_QUICK + [f"pantograph.friction_coefficient={friction}"])
     st = ModalStepper(build_system(s), s.solver.dt_s)
     blk, type_blk = st._mod.blk, st._mod.type_blk
     lateral = int(type_blk[2])
@@ -50,8 +54,12 @@ def test_blocks_at_rest_are_skipped_without_changing_the_result():
     st.reset()
     st._st.live[:] = True  # every block stepped
     st.run(400)
-    assert np.array_equal(st.lam_c, lam)
-    assert np.array_equal(st._st.q, q)
+    if friction == 0.0:
+        assert np.array_equal(st.lam_c, lam)
+        assert np.array_equal(st._st.q, q)
+    else:
+        assert not np.array_equal(st.lam_c, lam)  # the lateral reaction is there ...
+        np.testing.assert_allclose(st.lam_c, lam, rtol=0, atol=1e-3)  # ... and small (N)
 
 
 def test_far_supports_are_interpolated_and_near_ones_exact(monkeypatch):

@@ -84,6 +84,10 @@ def test_modal_at_its_own_step_agrees_with_reference_at_its_own_step_on_en50318(
 
 
 def test_modal_agrees_with_reference_on_seed_hybrid():
+    """The undeformed normal, friction solved in the step in both: the vertical force and the
+    strip-centre accelerations, and friction's X and Z forces. With a vertical normal the Z force
+    is friction alone, from the lateral sliding of the vibrating wire and strip (about 0.01 N
+    std): it agrees as well (measured: X std +0.44 %, Z std +0.13 %)."""
     ref, mod = _pair("seed-350-hybrid", SEED_QUICK)
     assert (ref.scenario.solver.dt_s, mod.scenario.solver.dt_s) == (0.0005, 0.001)
     _assert_agree(ref, mod)
@@ -91,6 +95,11 @@ def test_modal_agrees_with_reference_on_seed_hybrid():
     a_r = np.abs(ref.raw.collector_accel_ms2).max()
     a_m = np.abs(mod.raw.collector_accel_ms2).max()
     assert a_m == pytest.approx(a_r, rel=0.05)
+    for axis, floor in ((0, 5.0), (2, 1e-3)):
+        f_r = ref.force_component_N(0, axis)[ref._in_section(0)]
+        f_m = mod.force_component_N(0, axis)[mod._in_section(0)]
+        assert f_r.std() > floor
+        assert f_m.std() == pytest.approx(f_r.std(), rel=0.02)
 
 
 @pytest.mark.parametrize("pantograph", ["hybrid", pytest.param("rigid", marks=pytest.mark.slow)])

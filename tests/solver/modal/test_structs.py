@@ -24,6 +24,7 @@ def _shapes(st: ModalStepper) -> dict:
     npan = sy.n_dof - sy.catenary.n_dof
     ni, nl, nn = 3 * nc + nd, max(c.n_dof for c in sy.collectors), len(sy.catenary.geo.x_m)
     follow = sy.has_follower
+    friction = any(sy.pantographs[c.pantograph].friction_coefficient > 0.0 for c in sy.collectors)
     nz = int(st._col.tab_nz.max())
     n_b = st._mod.blk.shape[0]
     return {
@@ -39,17 +40,20 @@ def _shapes(st: ModalStepper) -> dict:
                            tab_dz=(nc,), tab_nz=(nc,), tab_rows=(nc, nz, 3, nl), tab_n0=(nc, nz, 3), tab_h=(nc, nz),
                            sensor=(nc, 3, nl), follow=(nc,), tab_dN=(nc, nz if follow else 1, 3, nl)),
         "State": dict(q=(nm,), qd=(nm,), qdd=(nm,), p=(npan,), pd=(npan,), pdd=(npan,), fnl_m=(nm,), fnl_p=(npan,),
-                      fex_m_prev=(nm,), fex_p_prev=(npan,), lam_c=(nc,), lam_d=(nd,), act_d=(nd,), last_d=(nd,),
+                      fex_p_prev=(npan,), lam_c=(nc,), lam_d=(nd,), act_d=(nd,), last_d=(nd,),
                       counters=(3,), normal=(nc, 3), rate_d=(nd,), next_d=(nd,), live=(n_b,)),
         "Work": dict(phic=(nc, nm), prow_all=(nc, nl), n_ent=(nc,), offs=(nc,), rows=(3, nl), normal=(3,),
-                     q_pred=(nm,), p_pred=(npan,), rhs_m=(nm,), rhs_p=(npan,), fex_m=(nm,), fex_p=(npan,),
+                     q_pred=(nm,), p_pred=(npan,), rhs_m=(nm,), rhs_p=(npan,), fex_p=(npan,),
                      cand=(ni,), alist=(ni,), s_pred=(ni,), s_cur=(ni,), G=(ni, ni), kap=(ni,), sig=(ni,),
                      o_all=(ni,), act=(ni,), act_new=(ni,), seen=(st.max_iter + 1, ni), lam=(ni,), lhs=(ni, ni),
                      bvec=(ni,), x_all=(nc,), v_pred=(nm,), sm=(nc,), gm=(nc, nc), lat_c=(nc, 5), ypan=(nc, npan),
                      yvel=(nc, npan), pv_pred=(npan,), f_n=(npan,), f_k=(npan,), look=(nd,), look_s=(nd,),
                      look_sd=(nd,), u_src=(max(ni, 4),), u_w=(max(ni, 4),), dn=(3, nl), f_on=(nc,), f_h=(nc,),
                      fv_node=(nc, 10), fv_type=(nc, 10), fv_w=(nc, 10), fv_n=(nc,), vrow=(nc, 2, nl),
-                     phiv=(nc if follow else 0, nm), yv=(nc, 2, npan), yvv=(nc, 2, npan), fidx=(ni,)),
+                     phiv=(nc if follow else 0, nm), yv=(nc, 2, npan), yvv=(nc, 2, npan), fidx=(ni,),
+                     slide=(nc, 3), grow=(nc, nl), frow=(nc, nl), g_node=(nc, 10), g_type=(nc, 10), g_w=(nc, 10),
+                     g_n=(nc,), phig=(nc if friction else 0, nm), phif=(nc if friction else 0, nm),
+                     g_blk=(nc, n_b)),
     }
 
 
