@@ -213,6 +213,48 @@ def test_the_follower_contact_conserves_energy_and_the_undeformed_normal_does_no
     assert drift0 > 10 * drift
 
 
+def _modal_energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> float:
+    """The modal kernel's max |E(t) - E(0)| over the kick's energy, for the same undamped, frictionless
+    standing contact as ``_energy_drift``: modes and pantographs by the trapezoidal rule (HHT alpha = 0),
+    no quasi-static residual (its compliance would hold energy that the follower rows leave out, by
+    design: docs/pantographs.md). E = modal energy + pantographs' energy + the penalty's lam^2 / 2 k_c."""
+    sy = _system("hybrid", normal, ["pantograph.friction_coefficient=0", "pantograph.strip_damping_ratio=0",
+                                    "pantograph.frame_damping_Ns_m=[0, 0]", "catenary.damping.alpha_1_s=0",
+                                    "catenary.damping.beta_s=0"])
+    sy.set_speed(0.0)
+    st = ModalStepper(sy, dt_s, 0.0, scheme="hht", residual=False, cutoff_hz=80.0)
+    n_cat = sy.catenary.n_dof
+    m, k = sy.M.tocsc()[n_cat:, n_cat:].toarray(), sy.K.tocsc()[n_cat:, n_cat:].toarray()
+    f, s = sy.f_const[n_cat:], st._st
+    v = np.random.default_rng(0).normal(size=sy.n_dof - n_cat)
+    kick = 0.5 * 3.56 * 0.05**2
+    s.pd[:] = v * np.sqrt(kick / (0.5 * v @ (m @ v)))
+    s.pdd[:] = np.linalg.solve(m, f - k @ s.p + s.fnl_p)  # consistent with the kick
+    omega2, k_c = st.model.omega2, np.array([c.k_c for c in sy.collectors])
+
+    def energy():
+        return (0.5 * s.qd @ s.qd + 0.5 * omega2 @ s.q**2 + 0.5 * s.pd @ (m @ s.pd) + 0.5 * s.p @ (k @ s.p)
+                - f @ s.p + np.sum(s.lam_c**2 / (2.0 * k_c)))
+
+    e0, drift = energy(), 0.0
+    for _ in range(int(round(duration_s / dt_s))):
+        st.step()
+        assert st.slack_droppers == 0 and st.lam_c.min() > 0  # no switch of the piecewise laws
+        drift = max(drift, abs(energy() - e0))
+    return drift / kick
+
+
+def test_the_modal_kernel_with_the_follower_contact_conserves_energy_to_second_order():
+    drift = _modal_energy_drift("deformed", 1e-3)
+    drift_half = _modal_energy_drift("deformed", 5e-4)
+    assert drift < 1e-5  # of the kick; measured 3.0e-6 (3.1e-6 with the modes to 250 Hz)
+    assert 3.0 < drift / drift_half < 5.0  # the trapezoidal rule's order 2; measured 3.7
+    # the undeformed normal is not conservative over the bent strip, and its drift does not converge
+    drift0 = _modal_energy_drift("undeformed", 1e-3)
+    assert drift0 > 100 * drift
+    assert _modal_energy_drift("undeformed", 5e-4) > 0.5 * drift0
+
+
 @pytest.mark.parametrize("pantograph", ["rigid", "hybrid"])
 def test_the_modal_kernel_turns_the_normal_of_a_rolled_strip_as_the_reference(pantograph):
     """The modal kernel's contact geometry in a rolled state: the closed-form normal, as the
