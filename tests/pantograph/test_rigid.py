@@ -8,6 +8,7 @@ import pytest
 from pcenv.config import load_pantograph, load_scenario
 from pcenv.pantograph import build_pantograph
 from pcenv.simulation import simulate
+from pcenv.solver.system import SLIP_REG_M_S
 from tests.conftest import QUICK
 
 
@@ -83,7 +84,12 @@ def test_friction_gives_a_longitudinal_force_on_the_3d_line():
     fx, fy, fz = (r.force_component_N(0, k) for k in range(3))
     mu = s.pantograph.friction_coefficient
     assert mu > 0
-    np.testing.assert_allclose(fx, mu * fy, rtol=1e-12)  # flat rigid strips: the normal is vertical
+    # flat rigid strips: the normal is vertical, and they slide along X at the train speed (their own
+    # and the wire's axial rates, a few cm/s, move the factor by under 1e-13); the regularised
+    # Coulomb law gives mu V / sqrt(V^2 + reg^2) of the normal force, 1 - 5.3e-11 here
+    v = s.speed_kmh / 3.6
+    np.testing.assert_allclose(fx, mu * fy * v / np.hypot(v, SLIP_REG_M_S), rtol=1e-12)
+    assert np.abs(fx / np.where(fy > 0, fy, 1.0) - mu)[fy > 0].max() > 1e-12  # the law, not a bare mu
     assert np.all(fz == 0.0)
     summary = r.summary()["pantographs"][0]
     assert summary["force_x"]["mean_N"] == pytest.approx(mu * summary["total"]["mean_N"], rel=1e-9)
