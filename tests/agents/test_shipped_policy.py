@@ -16,6 +16,7 @@ PPO = POLICIES / "pantograph-v0-head-residual-ppo" / "seed0" / "final_model.zip"
 PPO_256 = POLICIES / "pantograph-v0-head-residual-ppo-net256" / "seed0" / "final_model.zip"
 # (seed 0 of the linear-rate set ships its 800k checkpoint, picked on validation episodes: docs/agents.md)
 PPO_LIN = POLICIES / "pantograph-v0-head-residual-ppo-lin" / "seed0" / "model_800000_steps.zip"
+PPO_SCALE1 = POLICIES / "pantograph-v0-head-residual-ppo-scale1" / "seed0" / "final_model.zip"
 
 
 def _rows(res, name):
@@ -53,10 +54,11 @@ def test_shipped_double_pantograph_policy_cuts_both_pantographs_std_by_a_fifth_a
         assert abs(row["mean_N"] / passive["mean_N"] - 1.0) <= 0.05, (row["mean_N"], passive["mean_N"])
 
 
-@pytest.mark.parametrize("policy", [PPO, PPO_256, PPO_LIN], ids=["ppo", "ppo-net256", "ppo-lin"])
+@pytest.mark.parametrize("policy", [PPO, PPO_256, PPO_LIN, PPO_SCALE1], ids=["ppo", "ppo-net256", "ppo-lin", "ppo-scale1"])
 def test_shipped_ppo_policy_beats_its_controller_at_350_kmh(policy):
     """The residual PPO policies (trained on 16 copies of the native vector environment; networks
-    [128, 128] and [256, 256], and [256, 256] with a linear learning rate): at least 20 % below passive's std and below the feedforward's alone on
+    [128, 128] and [256, 256], and [256, 256] with a linear learning rate, at half and at the whole
+    actuator range): at least 20 % below passive's std and below the feedforward's alone on
     the same two held-out episodes, the mean force within 5 % of passive's."""
     res = evaluate(None, [str(policy), "repetitive"], speeds_kmh=(350.0,), episodes=2, progress=False)
     assert res["env"] == "pcenv/Pantograph-v0" and res["env_kwargs"]["actuator"]["location"] == "head"
