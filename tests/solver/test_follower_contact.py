@@ -16,6 +16,10 @@ from pcenv.solver.system import _in_plane
 LINE_3D = ["catenary.mesh.element_length_m=1.0", "catenary.stagger_m=0.2", "catenary.mesh.lateral=true",
            "start_m=45", "solver.kind=reference"]
 THETA = 0.01  # rad
+# the energy tests' case: no friction, no damping; the pantograph kicked with 4.45 mJ
+CONSERVATIVE = ["pantograph.friction_coefficient=0", "pantograph.strip_damping_ratio=0",
+                "pantograph.frame_damping_Ns_m=[0, 0]", "catenary.damping.alpha_1_s=0", "catenary.damping.beta_s=0"]
+KICK_J = 0.5 * 3.56 * 0.05**2
 
 
 def _system(pantograph, normal="deformed", extra=()):
@@ -172,15 +176,13 @@ def test_the_modal_kernel_slides_along_the_relative_velocity_as_the_reference(pa
 def _energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> tuple[float, float]:
     """Max |E(t) - E(0)| and the perturbation's energy for the undamped, frictionless line at rest
     with the pantograph's DOFs kicked (random velocities, 4.45 mJ), trapezoidal rule (alpha = 0)."""
-    sy = _system("hybrid", normal, ["pantograph.friction_coefficient=0", "pantograph.strip_damping_ratio=0",
-                                    "pantograph.frame_damping_Ns_m=[0, 0]", "catenary.damping.alpha_1_s=0",
-                                    "catenary.damping.beta_s=0"])
+    sy = _system("hybrid", normal, CONSERVATIVE)
     sy.set_speed(0.0)  # a standing contact: the system is autonomous, its energy a constant
     st = ReferenceStepper(sy, dt_s, 0.0)
     n_cat = sy.catenary.n_dof
     v = np.zeros(sy.n_dof)
     v[n_cat:] = np.random.default_rng(0).normal(size=sy.n_dof - n_cat)
-    kick = 0.5 * 3.56 * 0.05**2
+    kick = KICK_J
     v *= np.sqrt(kick / (0.5 * v @ (sy.M @ v)))
     st.v = v
     st.a = spla.spsolve(sy.M.tocsc(), sy.f_const - sy.K @ st.u + st.fnl)  # consistent with the kick
@@ -218,16 +220,14 @@ def _modal_energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> fl
     standing contact as ``_energy_drift``: modes and pantographs by the trapezoidal rule (HHT alpha = 0),
     no quasi-static residual (its compliance would hold energy that the follower rows leave out, by
     design: docs/pantographs.md). E = modal energy + pantographs' energy + the penalty's lam^2 / 2 k_c."""
-    sy = _system("hybrid", normal, ["pantograph.friction_coefficient=0", "pantograph.strip_damping_ratio=0",
-                                    "pantograph.frame_damping_Ns_m=[0, 0]", "catenary.damping.alpha_1_s=0",
-                                    "catenary.damping.beta_s=0"])
+    sy = _system("hybrid", normal, CONSERVATIVE)
     sy.set_speed(0.0)
     st = ModalStepper(sy, dt_s, 0.0, scheme="hht", residual=False, cutoff_hz=80.0)
     n_cat = sy.catenary.n_dof
     m, k = sy.M.tocsc()[n_cat:, n_cat:].toarray(), sy.K.tocsc()[n_cat:, n_cat:].toarray()
     f, s = sy.f_const[n_cat:], st._st
     v = np.random.default_rng(0).normal(size=sy.n_dof - n_cat)
-    kick = 0.5 * 3.56 * 0.05**2
+    kick = KICK_J
     s.pd[:] = v * np.sqrt(kick / (0.5 * v @ (m @ v)))
     s.pdd[:] = np.linalg.solve(m, f - k @ s.p + s.fnl_p)  # consistent with the kick
     omega2, k_c = st.model.omega2, np.array([c.k_c for c in sy.collectors])

@@ -48,15 +48,21 @@ def contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR):
 
 
 @njit(cache=True, fastmath=FM, inline="always")
+def friction_hr(d, j, g_n, g_node, g_type, g_w, HR):
+    """Dropper d's elongation per unit force along collector j's friction row g over a step."""
+    fr = 0.0
+    for ei in range(g_n[j]):
+        fr += g_w[j, ei] * HR[d, g_node[j, ei], g_type[j, ei]]
+    return fr
+
+
+@njit(cache=True, fastmath=FM, inline="always")
 def force_hr(d, j, mu, n_ent, ent_node, ent_type, ent_w, g_n, g_node, g_type, g_w, HR):
     """Dropper d's elongation per unit normal force of collector j over a step, its friction
     (mu times the friction row g) included: the column of collector j's force in G."""
     acc = contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
     if mu[j] > 0.0:
-        fr = 0.0
-        for ei in range(g_n[j]):
-            fr += g_w[j, ei] * HR[d, g_node[j, ei], g_type[j, ei]]
-        acc += mu[j] * fr
+        acc += mu[j] * friction_hr(d, j, g_n, g_node, g_type, g_w, HR)
     return acc
 
 
@@ -547,10 +553,9 @@ def follower_flexibility(n_i, n_x, hht, modes, pans, cols, work):
                 G[i, a] = dot(prow_all[i, :ni], yv[j, r, oi:oi + ni]) + m_part
                 if r == 0:
                     m_part += mu[i] * friction_modal(j, i, True, modes, work)
-                G[a, i] = acc + m_part
             else:
-                G[a, i] = acc + m_part
                 G[i, a] = acc + m_part
+            G[a, i] = acc + m_part
         for ii in range(nc, n_x):  # the droppers
             acc = 0.0
             if r == 0:
@@ -610,9 +615,8 @@ def interface_flexibility(n_i, n_x, hht, modes, pans, cols, work):
         for j in range(nc):
             acc = contact_hr(d, j, n_ent, ent_node, ent_type, ent_w, HR)
             G[j, ii] = acc
-            if mu[j] > 0.0:
-                acc = force_hr(d, j, mu, n_ent, ent_node, ent_type, ent_w, work.g_n, work.g_node, work.g_type,
-                               work.g_w, HR)
+            if mu[j] > 0.0:  # (force_hr's sum, the contact part not computed twice)
+                acc += mu[j] * friction_hr(d, j, work.g_n, work.g_node, work.g_type, work.g_w, HR)
             G[ii, j] = acc
     if n_i > n_x:
         follower_flexibility(n_i, n_x, hht, modes, pans, cols, work)
@@ -772,12 +776,9 @@ def apply_interface_forces(n_i, n_x, hht, with_accel, line, modes, pans, cols, s
     for i in range(npan):
         rhs_p[i] = 0.0
     for j in range(nc):
-        if mu[j] == 0.0:
-            for i in range(col_n[j]):
-                rhs_p[col_off[j] + i] += lam[j] * prow_all[j, i]
-        else:
-            for i in range(col_n[j]):
-                rhs_p[col_off[j] + i] += lam[j] * frow[j, i]
+        row = prow_all[j] if mu[j] == 0.0 else frow[j]  # b, or b + mu g with friction
+        for i in range(col_n[j]):
+            rhs_p[col_off[j] + i] += lam[j] * row[i]
     for a in range(n_x, n_i):
         j, r = fidx[a] // 2, fidx[a] % 2
         for i in range(col_n[j]):
