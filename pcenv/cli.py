@@ -226,6 +226,10 @@ def _benchmark_batched(args) -> int:
         if not lists[name] or min(lists[name]) < 1:
             raise ConfigError(name, text, "must be a comma-separated list of integers >= 1")
     sizes, threads = lists["--sizes"], lists["--threads"]
+    if args.rounds is not None and not args.targets:
+        raise ConfigError("--rounds", args.rounds, "is used by --targets only")
+    if args.targets:
+        return _benchmark_targets(args)
     single = {e["id"]: e["steps_per_s"] for e in env_rates(args.quick) if e["id"] in (args.env or IDS)}
     ids = IDS if args.env is None else tuple(args.env)
     bad = [i for i in ids if i not in IDS]
@@ -238,6 +242,31 @@ def _benchmark_batched(args) -> int:
     print(format_batched(rows, single))
     if args.json:
         atomic_write_text(args.json, json.dumps({"single_steps_per_s": single, "batched": rows}, indent=2))
+    return 0
+
+
+def _benchmark_targets(args) -> int:
+    """``pcenv benchmark --batched --targets``: the two ratios of the batched-environment issue."""
+    from pcenv.envs.vector_benchmark import IDS, TARGET_ROUNDS, format_targets, target_ratios
+    from pcenv.io import atomic_write_text
+
+    rounds = TARGET_ROUNDS if args.rounds is None else args.rounds
+    if isinstance(rounds, bool) or rounds < 1:
+        raise ConfigError("--rounds", rounds, "must be an integer >= 1")
+    ids = IDS if args.env is None else tuple(args.env)
+    bad = [i for i in ids if i not in IDS]
+    if bad:
+        raise ConfigError("--env", bad[0], f"must be one of {list(IDS)}")
+    rows = []
+    for env_id in ids:
+        rows.append(target_ratios(env_id, rounds=rounds, quick=args.quick))
+        if not args.quiet:
+            r = rows[-1]
+            print(f"  done: {env_id}: env / kernel {r['env_over_kernel_1t']:.3f}, two threads / one "
+                  f"{r['two_over_one']:.3f}", flush=True)
+    print(format_targets(rows))
+    if args.json:
+        atomic_write_text(args.json, json.dumps({"targets": rows}, indent=2))
     return 0
 
 
@@ -317,6 +346,11 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--sizes", default="1,4,16,64,256", help="copies per vector environment (--batched)")
     sp.add_argument("--threads", default="1,2", help="threads to step them on (--batched)")
     sp.add_argument("--env", action="append", help="an id to time (--batched; repeatable; default all three)")
+    sp.add_argument("--targets", action="store_true",
+                    help="with --batched: the batched-environment targets at N = 64 only (env / kernel on one "
+                         "thread, two threads / one), each the median over --rounds paired rounds")
+    sp.add_argument("--rounds", type=int, default=None,
+                    help="rounds of --targets (default 7); each times env and kernel on one thread and on two")
     sp.add_argument("--quiet", action="store_true", help="no progress lines")
     sp.set_defaults(func=cmd_benchmark)
 

@@ -73,3 +73,35 @@ def test_batched_benchmark_rows_and_table(tmp_path, capsys):
     assert "--sizes = '0,a': must be a comma-separated list of integers >= 1" in capsys.readouterr().err
     assert main(["benchmark", "--batched", "--env", "pcenv/Nope-v0"]) == 2
     assert "--env = 'pcenv/Nope-v0': must be one of" in capsys.readouterr().err
+
+
+def test_batched_targets_interleave_and_judge(tmp_path, capsys, monkeypatch):
+    """`pcenv benchmark --batched --targets`: per id the two ratios as medians over the rounds, each
+    round's ratios from the four configurations' own summed step times (so a ratio is that quotient
+    exactly), the verdicts against 0.9 and 1.7; --rounds only with --targets."""
+    from pcenv.cli import main
+    from pcenv.envs import vector_benchmark as vb
+
+    row = vb.target_ratios("pcenv/PantographLite-v0", n_copies=3, rounds=3)
+    assert row["rounds"] == 3 and row["calls"] == vb.TIMED_STEPS and len(row["per_round"]) == 3
+    for key in ("env_over_kernel_1t", "two_over_one", "kernel_two_over_one"):
+        vals = sorted(p[key] for p in row["per_round"])
+        assert row[key] == vals[1] and row[key + "_range"] == [vals[0], vals[2]]
+    for p in row["per_round"]:
+        assert p["two_over_one"] == pytest.approx(p["env_steps_per_s_2t"] / p["env_steps_per_s_1t"])
+        assert 0.05 < p["env_over_kernel_1t"] < 1.5
+    assert row["env_over_kernel_met"] == (row["env_over_kernel_1t"] >= 0.9)
+    assert row["two_over_one_met"] == (row["two_over_one"] >= 1.7)
+    table = vb.format_targets([row])
+    assert table.count("\n") == 2 and (" met" in table or "**missed**" in table)
+
+    out = tmp_path / "t.json"
+    assert main(["benchmark", "--batched", "--targets", "--quick", "--quiet", "--env", "pcenv/PantographLite-v0",
+                 "--json", str(out)]) == 0
+    rep = json.loads(out.read_text())["targets"]
+    assert [r["id"] for r in rep] == ["pcenv/PantographLite-v0"] and rep[0]["n_envs"] == 64
+    capsys.readouterr()
+    assert main(["benchmark", "--batched", "--rounds", "3"]) == 2
+    assert "--rounds = 3: is used by --targets only" in capsys.readouterr().err
+    assert main(["benchmark", "--batched", "--targets", "--rounds", "0"]) == 2
+    assert "--rounds = 0: must be an integer >= 1" in capsys.readouterr().err

@@ -10,6 +10,12 @@ around it cost nothing), from timings seconds apart; ``kernel share`` measures t
 the environment's own steps (the kernel call timed within each step; the median over the rounds),
 which a machine whose speed drifts between the two timings does not move. Memory per copy: the
 batch's arrays and the episode records.
+
+The issue's two targets (one core, N = 64: env at least 0.9 x kernel; two cores at least 1.7 x one
+core) are judged by :func:`target_ratios` (``pcenv benchmark --batched --targets``), which steps the
+four configurations (env and kernel, one thread and two) interleaved one control step at a time and
+judges each ratio by its median over the rounds: ratios of rates timed in separate windows, even a
+second apart, swung by 10-40 % on this project's virtual machines (sessions 15-18).
 """
 
 from __future__ import annotations
@@ -79,6 +85,112 @@ def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False,
     row["env_over_kernel"] = row["env_steps_per_s"] / row["kernel_steps_per_s"]
     venv.close()
     return row
+
+
+class _Stepper:
+    """A vector environment warmed like :func:`measure_batch`'s windows (reset with seed 0, 20
+    control steps of action 0), then stepped one control step at a time, either whole (``env``) or
+    its compiled physics alone (``kernel``), each call timed on its own."""
+
+    def __init__(self, env_id: str, n_copies: int, threads: int, what: str):
+        import gymnasium as gym
+
+        import pcenv  # noqa: F401  (registers the ids)
+
+        self.venv = gym.make_vec(env_id, num_envs=n_copies, vectorization_mode="vector_entry_point",
+                                 threads=threads)
+        self.what = what
+        self.a = np.zeros(self.venv.action_space.shape, dtype=np.float32)
+        self.batch, self.rows = self.venv.unwrapped._batch, np.arange(n_copies)
+        self.total_s = 0.0
+
+    def warm(self) -> None:
+        self.venv.reset(seed=0)
+        for _ in range(WARMUP_STEPS):
+            self.venv.step(self.a)
+        self.batch.f_extra[:] = 0.0  # (action 0: the actuator's force is 0)
+        self.total_s = 0.0
+
+    def one(self) -> None:
+        t0 = time.perf_counter()
+        if self.what == "env":
+            self.venv.step(self.a)
+        else:
+            self.batch.run(self.rows)
+        self.total_s += time.perf_counter() - t0
+
+    def close(self) -> None:
+        self.venv.close()
+
+
+TARGET_COPIES = 64
+TARGET_ROUNDS = 7
+ENV_OVER_KERNEL_TARGET = 0.9  # one core, N = 64
+TWO_OVER_ONE_TARGET = 1.7  # env steps/s, two threads over one, N = 64
+_PAIRS = ((1, "env"), (1, "kernel"), (2, "env"), (2, "kernel"))
+
+
+def target_ratios(env_id: str, n_copies: int = TARGET_COPIES, rounds: int = TARGET_ROUNDS,
+                  quick: bool = False) -> dict:
+    """The batched-environment issue's two ratios for ``env_id``, judged by their medians over
+    ``rounds`` rounds. Four vector environments, built once: one thread stepped whole (env) and one
+    thread whose batch's kernel alone is called (kernel), the same two with two threads. A round
+    warms all four, then makes 100 control steps of each *interleaved one step at a time* (the
+    order of the four rotated every step), each call timed on its own, so a change of the machine's
+    speed, which on this project's virtual machines moves single-window rates by up to a quarter
+    within seconds, falls on the four alike. Per round: ``env_over_kernel_1t`` (one thread's env
+    rate over its kernel rate), ``two_over_one`` (two threads' env rate over one thread's) and
+    ``kernel_two_over_one`` (the kernel alone)."""
+    n_calls = 20 if quick else TIMED_STEPS
+    steppers = {pair: _Stepper(env_id, n_copies, pair[0], pair[1]) for pair in _PAIRS}
+    per = []
+    try:
+        for _ in range(1 if quick else rounds):
+            for st in steppers.values():
+                st.warm()
+            order = list(steppers.values())
+            for i in range(n_calls):
+                k = i % len(order)
+                for st in order[k:] + order[:k]:
+                    st.one()
+            got = {pair: st.total_s for pair, st in steppers.items()}
+            per.append({"env_over_kernel_1t": got[(1, "kernel")] / got[(1, "env")],
+                        "two_over_one": got[(1, "env")] / got[(2, "env")],
+                        "kernel_two_over_one": got[(1, "kernel")] / got[(2, "kernel")],
+                        "env_steps_per_s_1t": n_copies * n_calls / got[(1, "env")],
+                        "env_steps_per_s_2t": n_copies * n_calls / got[(2, "env")]})
+    finally:
+        for st in steppers.values():
+            st.close()
+    out = {"id": env_id, "n_envs": n_copies, "rounds": len(per), "calls": n_calls}
+    for key in per[0]:
+        vals = np.array([p[key] for p in per])
+        out[key] = float(np.median(vals))
+        out[key + "_range"] = [float(vals.min()), float(vals.max())]
+    out["env_over_kernel_met"] = out["env_over_kernel_1t"] >= ENV_OVER_KERNEL_TARGET
+    out["two_over_one_met"] = out["two_over_one"] >= TWO_OVER_ONE_TARGET
+    out["per_round"] = per
+    return out
+
+
+def format_targets(rows: list[dict]) -> str:
+    """Markdown table of :func:`target_ratios` rows: medians, [min, max] over the rounds, verdicts."""
+    lines = [f"| id | copies | rounds | env / kernel, 1 thread (target {ENV_OVER_KERNEL_TARGET}) | "
+             f"2 threads / 1, env (target {TWO_OVER_ONE_TARGET}) | 2 threads / 1, kernel alone | "
+             "env steps/s, 1 thread | env steps/s, 2 threads |",
+             "|---|---|---|---|---|---|---|---|"]
+
+    def cell(r, key, met=None):
+        lo, hi = r[key + "_range"]
+        verdict = "" if met is None else (" met" if r[met] else " **missed**")
+        return f"{r[key]:.3f} [{lo:.3f}, {hi:.3f}]{verdict}"
+
+    for r in rows:
+        lines.append(f"| {r['id']} | {r['n_envs']} | {r['rounds']} | "
+                     f"{cell(r, 'env_over_kernel_1t', 'env_over_kernel_met')} | "
+                     f"{cell(r, 'two_over_one', 'two_over_one_met')} | {cell(r, 'kernel_two_over_one')} | "
+                     f"{r['env_steps_per_s_1t']:,.0f} | {r['env_steps_per_s_2t']:,.0f} |")
+    return "\n".join(lines)
 
 
 def batched_rates(ids=IDS, sizes=SIZES, threads=(1, 2), quick: bool = False, progress=None) -> list[dict]:

@@ -55,6 +55,18 @@ class FastCall:
             return hit[1](*args)
         return self._resolve(key, args)
 
+    def bound(self, args: tuple):
+        """A callable ``f(first, *args)`` equal to ``self(first, *args)`` for every ``first`` with the
+        numba type of the first argument resolved here (a C-contiguous int64 vector: the rows of a
+        batch), with the type resolution done once now, not at each call: for calls that differ
+        only in their first argument (the chunks of one batched step). None where ``args`` have not
+        been resolved by an earlier call (call ``self`` once first)."""
+        if not self._jit:
+            return self.dispatcher
+        probe = np.zeros(1, dtype=np.int64)
+        hit = self._known.get(_fingerprint((probe,) + tuple(args)))
+        return None if hit is None else hit[1]
+
     def _resolve(self, key: tuple, args: tuple):
         d = self.dispatcher
         types = tuple(d.typeof_pyval(a) for a in args)

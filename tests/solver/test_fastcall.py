@@ -73,3 +73,31 @@ def test_only_the_last_few_argument_sets_are_held():
     for _ in range(FastCall.KEEP + 5):
         fast(Pair(np.ones(2), np.ones(2)), 1.0, 0)
     assert len(fast._known) == FastCall.KEEP
+
+
+@njit(cache=False)
+def _rows_sum(rows, pair, w):
+    acc = 0.0
+    for r in rows:
+        acc += pair.a[r] * pair.b[r] * w
+    return acc
+
+
+@needs_jit
+def test_bound_resolves_the_arguments_after_the_first_once(monkeypatch):
+    """bound(args): None until a call with those arguments resolved them; then an entry point that
+    gives the dispatcher's results for any rows (int64 vectors), with no type resolution per call."""
+    fast = FastCall(_rows_sum)
+    p = Pair(np.arange(6.0), np.linspace(0.0, 1.0, 6))
+    assert fast.bound((p, 2.0)) is None
+    rows = np.arange(6, dtype=np.int64)
+    assert fast(rows[:0], p, 2.0) == 0.0
+    entry = fast.bound((p, 2.0))
+    assert entry is not None
+    calls = []
+    real = _rows_sum.typeof_pyval
+    monkeypatch.setattr(_rows_sum, "typeof_pyval", lambda v: calls.append(v) or real(v))
+    for chunk in (rows[:2], rows[2:5], rows[5:]):
+        assert entry(chunk, p, 2.0) == _rows_sum.py_func(chunk, p, 2.0)
+    assert calls == []
+    assert fast.bound((Pair(np.ones(6), np.ones(6)), 2.0)) is None  # another tuple: not resolved yet

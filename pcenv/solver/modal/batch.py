@@ -144,7 +144,17 @@ def _share(pool, threads: int, tasks) -> None:
             k = max(min(MIN_CHUNK, left), -(-left // n_div))
             chunks.append((rows[i:i + k], args))
             i += k
-    parts = iter(chunks)
+    # each batch's entry point resolved once per step, not per chunk: FastCall's fingerprint holds the
+    # GIL (3-4 us a call, scripts/chunk_dispatch_cost.py) while the other thread may wait for it
+    entries = {}
+    for rows, args in tasks:
+        if id(args) not in entries:
+            entry = _RUN_BATCH.bound(args)
+            if entry is None:  # (not called with these arguments yet: the first call resolves them)
+                _RUN_BATCH(rows[:0], *args)
+                entry = _RUN_BATCH.bound(args)
+            entries[id(args)] = entry if entry is not None else _RUN_BATCH
+    parts = iter([(r, a, entries[id(a)]) for r, a in chunks])
     lock = threading.Lock()
 
     def work():
@@ -153,7 +163,7 @@ def _share(pool, threads: int, tasks) -> None:
                 item = next(parts, None)
             if item is None:
                 return
-            _RUN_BATCH(item[0], *item[1])
+            item[2](item[0], *item[1])
 
     helpers = [pool.submit(work) for _ in range(threads - 1)]
     work()
