@@ -1,6 +1,7 @@
 """Residual policies: a learned correction added to a classical controller's action.
 
-The action sent to the environment is ``clip(a_base + scale * a_policy, -1, 1)``, ``a_base`` the
+The action sent to the environment is ``clip(a_base + scale * a_policy, -1, 1)`` (``scale`` one
+number, or one per pantograph, where 0 leaves that pantograph to its controller alone), ``a_base`` the
 classical controller's action (:mod:`pcenv.controllers`, e.g. the span-periodic feedforward that
 adapts within the episode) and ``a_policy`` in [-1, 1] the network's. The network sees the
 environment's observation with ``a_base`` appended (one entry per pantograph), so it knows what the
@@ -49,18 +50,35 @@ def check_residual(spec, where: str = "") -> dict | None:
     name = spec.get("controller")
     if not isinstance(name, str) or name not in RESIDUAL_CONTROLLERS:
         raise _error("residual.controller", name, f"must be one of {list(RESIDUAL_CONTROLLERS)}", where)
-    scale = spec.get("scale", 1.0)
-    try:
-        ok = not isinstance(scale, bool) and 0.0 < float(scale) <= 2.0
-    except (TypeError, ValueError, OverflowError):
-        ok = False
-    if not ok:
-        raise _error("residual.scale", scale, "must be a number in (0, 2] (the network's share of the actuator's "
-                     "range; default 1)", where)
+    scale = _check_scale(spec.get("scale", 1.0), where)
     params = spec.get("params")
     if params is not None and not isinstance(params, dict):
         raise _error("residual.params", params, "must be null or a mapping of the controller's gains", where)
-    return {"controller": name, "scale": float(scale), "params": params}
+    return {"controller": name, "scale": scale, "params": params}
+
+
+SCALE_ALLOWED = ("must be a number in (0, 2] (the network's share of the actuator's range; default 1), or a "
+                 "list of one number in [0, 2] per pantograph, not all 0 (0: that pantograph runs its "
+                 "controller alone)")
+
+
+def _number_in(x, low_open: bool) -> bool:
+    try:
+        v = float(x)
+    except (TypeError, ValueError, OverflowError):
+        return False
+    return not isinstance(x, bool) and (0.0 < v if low_open else 0.0 <= v) and v <= 2.0
+
+
+def _check_scale(scale, where: str):
+    """A float in (0, 2], or a list of floats in [0, 2] (one per pantograph) with one at least > 0."""
+    if isinstance(scale, (list, tuple)):
+        if not scale or not all(_number_in(x, False) for x in scale) or not any(float(x) > 0 for x in scale):
+            raise _error("residual.scale", scale, SCALE_ALLOWED, where)
+        return [float(x) for x in scale]
+    if not _number_in(scale, True):
+        raise _error("residual.scale", scale, SCALE_ALLOWED, where)
+    return float(scale)
 
 
 def controller_params(controller) -> dict:
@@ -79,6 +97,9 @@ def resolve_residual(spec: dict | None, env, where: str = "") -> dict | None:
         return None
     from pcenv.controllers import CONTROLLERS, make_controller
 
+    n_p = int(env.unwrapped.n_pantographs)
+    if isinstance(spec.get("scale"), list) and len(spec["scale"]) != n_p:
+        raise _error("residual.scale", spec["scale"], f"a list needs one number per pantograph ({n_p} here)", where)
     params = spec.get("params") or {}
     every = {f.name for f in dataclasses.fields(CONTROLLERS[spec["controller"]].Params)}
     try:
@@ -103,9 +124,15 @@ class ResidualComposer:
         if spec.get("params") is None:
             raise ValueError("ResidualComposer: the residual spec has no params (resolve_residual first)")
         self.spec = spec
-        self.scale = float(spec["scale"])
-        self.controller = make_controller(spec["controller"], env, params=spec["params"], tuned=False)
         self.n_actions = int(env.unwrapped.n_pantographs)
+        scale = spec["scale"]
+        if isinstance(scale, list):  # one per pantograph (0: that pantograph's controller alone)
+            if len(scale) != self.n_actions:
+                raise ValueError(f"ResidualComposer: residual.scale {scale!r} needs {self.n_actions} entries")
+            self.scale = np.asarray(scale, dtype=np.float32)
+        else:
+            self.scale = np.float32(scale)
+        self.controller = make_controller(spec["controller"], env, params=spec["params"], tuned=False)
 
     def reset(self) -> None:
         self.controller.reset()
@@ -122,9 +149,10 @@ class ResidualComposer:
         return np.concatenate([obs, np.asarray(base, dtype=np.float32)], axis=-1)
 
     def combine(self, base: np.ndarray, residual) -> np.ndarray:
-        """``clip(base + scale * clip(residual, -1, 1), -1, 1)`` as float32."""
+        """``clip(base + scale * clip(residual, -1, 1), -1, 1)`` as float32 (``scale``: one number,
+        or one per pantograph, along the last axis)."""
         r = np.minimum(np.maximum(np.asarray(residual, dtype=np.float32), -1.0), 1.0)
-        out = np.asarray(base, dtype=np.float32) + np.float32(self.scale) * r
+        out = np.asarray(base, dtype=np.float32) + np.asarray(self.scale, dtype=np.float32) * r
         return np.minimum(np.maximum(out, -1.0), 1.0).astype(np.float32)
 
 

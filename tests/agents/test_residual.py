@@ -33,6 +33,12 @@ SPEC = "residual={controller: pid, scale: 0.5}"
     ({"controller": "pid", "scale": True}, "residual.scale"),
     ({"controller": "pid", "gain": 1}, "residual.gain"),
     ({"controller": "pid", "params": [1]}, "residual.params"),
+    ({"controller": "pid", "scale": []}, "residual.scale"),
+    ({"controller": "pid", "scale": [0.0, 0]}, "residual.scale"),
+    ({"controller": "pid", "scale": [1.0, -0.5]}, "residual.scale"),
+    ({"controller": "pid", "scale": [1.0, 2.5]}, "residual.scale"),
+    ({"controller": "pid", "scale": [1.0, True]}, "residual.scale"),
+    ({"controller": "pid", "scale": [1.0, float("nan")]}, "residual.scale"),
     ("pid", "residual"),
 ])
 def test_bad_residual_specs_name_the_field(spec, field):
@@ -45,6 +51,32 @@ def test_bad_residual_specs_name_the_field(spec, field):
 def test_residual_spec_defaults():
     assert check_residual(None) is None
     assert check_residual({"controller": "repetitive"}) == {"controller": "repetitive", "scale": 1.0, "params": None}
+
+
+def test_a_scale_per_pantograph_leaves_a_zero_one_to_its_controller():
+    """scale [s0, s1]: each pantograph's correction scaled by its own number; 0 gives the
+    controller's action exactly (the network's output for it has no effect); the list must have one
+    entry per pantograph of the environment."""
+    assert check_residual({"controller": "repetitive", "scale": [1, 0]})["scale"] == [1.0, 0.0]
+    comp = ResidualComposer.__new__(ResidualComposer)
+    comp.scale = np.float32([1.0, 0.0])
+    base = np.array([[0.2, -0.3], [0.1, 0.7]], dtype=np.float32)
+    res = np.array([[0.5, 0.9], [-2.0, -1.0]], dtype=np.float32)
+    out = comp.combine(base, res)
+    assert np.array_equal(out[:, 1], base[:, 1])
+    assert np.array_equal(out[:, 0], np.float32([0.2 + 0.5, 0.1 - 1.0]))
+    one = ResidualComposer.__new__(ResidualComposer)
+    one.scale = np.float32(1.0)  # the same bits as one number
+    assert np.array_equal(one.combine(base[:, :1], res[:, :1]), out[:, :1])
+    import gymnasium as gym
+
+    env = gym.make(ENV_ID)
+    try:
+        with pytest.raises(HyperparamError, match=r"^residual.scale = \[1.0, 0.0\]: a list needs one number per "
+                                                  r"pantograph \(1 here\)"):
+            resolve_residual({"controller": "pid", "scale": [1.0, 0.0], "params": None}, env)
+    finally:
+        env.close()
 
 
 def test_combine_adds_the_scaled_correction_and_clips():
