@@ -60,10 +60,13 @@ def rowsum(x: np.ndarray) -> np.ndarray:
 
 
 def reward_terms_batch(w: dict, F: np.ndarray, Fc: np.ndarray, act: np.ndarray, max_force_N: float,
-                       action: np.ndarray, previous_action: np.ndarray, target_N: np.ndarray) -> dict:
+                       action: np.ndarray, previous_action: np.ndarray, target_N: np.ndarray,
+                       F_raw: np.ndarray | None = None) -> dict:
     """:func:`pcenv.envs.reward.reward_terms` of copies that completed their control step: F (B,
-    n_sub, n_p), Fc (B, n_sub, n_coll), act (B, n_sub, n_p), actions (B, n_p), target (B,)."""
-    dev = (F - target_N[:, None, None]) / (SIGMA_SHARE * target_N[:, None, None])
+    n_sub, n_p) as the ``force`` term sees it, F_raw unfiltered (None: the same), Fc (B, n_sub,
+    n_coll), act (B, n_sub, n_p), actions (B, n_p), target (B,)."""
+    scale = SIGMA_SHARE * target_N[:, None, None]
+    dev = (F - target_N[:, None, None]) / scale
     n = dev[0].size
     force = -w["force"] * rowsum(dev * dev) / n
     loss = -w["contact_loss"] * (Fc <= 0.0).reshape(Fc.shape[0], -1).sum(axis=1).astype(float) / Fc[0].size
@@ -72,8 +75,12 @@ def reward_terms_batch(w: dict, F: np.ndarray, Fc: np.ndarray, act: np.ndarray, 
     da = action - previous_action
     rate = -w["rate"] * rowsum(da * da) / da[0].size
     zero = np.zeros(F.shape[0])
+    hf = zero
+    if w["force_hf"] and F_raw is not None:
+        d = (F_raw - F) / scale
+        hf = -w["force_hf"] * rowsum(d * d) / n
     return {"force": force + 0.0, "contact_loss": loss + 0.0, "effort": effort + 0.0, "rate": rate + 0.0,
-            "failure": zero}
+            "failure": zero, "force_hf": hf + 0.0}
 
 
 def total_reward_batch(terms: dict) -> np.ndarray:

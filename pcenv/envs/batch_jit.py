@@ -87,9 +87,11 @@ def record(rows, step0, dt, i0, lam_c, normal_y, flat, n_p, nc, f_act, rec_t, re
 
 
 @njit(cache=True)
-def reward(F_rew, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_rate, sigma_share, fmax, terms, total):
+def reward(F_rew, F_raw, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_rate, w_hf, sigma_share, fmax,
+           terms, total):
     """:func:`pcenv.envs.batch.reward_terms_batch` and :func:`~pcenv.envs.batch.total_reward_batch`
-    per copy k (arrays indexed by k): terms (5, k) in the order of REWARD_TERMS, failure 0."""
+    per copy k (arrays indexed by k): terms (6, k) in the order of REWARD_TERMS, failure 0; F_rew
+    the force the ``force`` term sees, F_raw the unfiltered one (``force_hf`` where w_hf is not 0)."""
     n_k, n_sub, n_p = F_rew.shape
     n_c = Fc.shape[2]
     for k in range(n_k):
@@ -97,16 +99,19 @@ def reward(F_rew, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_rate, s
         scale = sigma_share * t
         sf = 0.0
         se = 0.0
+        sh = 0.0
         first = True
         for s in range(n_sub):
             for p in range(n_p):
                 d = (F_rew[k, s, p] - t) / scale
                 r = act[k, s, p] / fmax
+                h = (F_raw[k, s, p] - F_rew[k, s, p]) / scale
                 if first:
-                    sf, se, first = d * d, r * r, False
+                    sf, se, sh, first = d * d, r * r, h * h, False
                 else:
                     sf = sf + d * d
                     se = se + r * r
+                    sh = sh + h * h
         cnt = 0
         for s in range(n_sub):
             for j in range(n_c):
@@ -120,8 +125,10 @@ def reward(F_rew, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_rate, s
         loss = -w_loss * float(cnt) / (n_sub * n_c) + 0.0
         effort = -w_effort * se / (n_sub * n_p) + 0.0
         rate = -w_rate * sr / n_p + 0.0
+        hf = -w_hf * sh / (n_sub * n_p) + 0.0 if w_hf != 0.0 else 0.0
         terms[0, k], terms[1, k], terms[2, k], terms[3, k], terms[4, k] = force, loss, effort, rate, 0.0
-        total[k] = (((((0.0 + force) + loss) + effort) + rate) + 0.0)
+        terms[5, k] = hf
+        total[k] = ((((((0.0 + force) + loss) + effort) + rate) + 0.0) + hf)
 
 
 @njit(cache=True)

@@ -628,7 +628,7 @@ class PantographEnv(gym.Env):
         terms = reward_terms(
             self.reward_weights, F_rew, ep.rec_Fc[i0:i1], ep.rec_act[i0:i1],
             self.actuator_params.max_force_N, a, ep.prev_action, ep.target_N,
-            steps_left=ep.n_steps - ep.k + 1 if terminated else 0, failed=terminated)
+            steps_left=ep.n_steps - ep.k + 1 if terminated else 0, failed=terminated, raw_force_N=F_pan)
         reward = total_reward(terms)
         meas = sensing.measure(ep.filt, self.np_random)
         ep.prev_action = a.copy()

@@ -8,7 +8,11 @@ Per control step (means over its solver steps and over the pantographs or collec
 - ``contact_loss``: -w * share of (solver step, collector) samples with contact force <= 0;
 - ``effort``: -w * mean((F_act / F_max)^2) of the applied actuator force;
 - ``rate``: -w * mean((a_k - a_{k-1})^2) of the clipped action (range [-1, 1]);
-- ``failure``: -w * (control steps left in the episode), only when the solver fails.
+- ``failure``: -w * (control steps left in the episode), only when the solver fails;
+- ``force_hf``: -w * mean(((F_raw - F) / (0.3 F_m))^2), the part of the force that the reward's
+  low-pass (``reward_cutoff_hz``) takes out of the ``force`` term (so 0 without one): a weight
+  between 0 and 1 prices the fast swings (a contact loss after a bump is a ~100 Hz dip) without
+  giving the slow ones up; default 0. Last in the order, so that the others sum as before.
 """
 
 from __future__ import annotations
@@ -20,8 +24,9 @@ import numpy as np
 from pcenv.config.loader import ArgumentError, lenient_float
 from pcenv.errors import ConfigError
 
-REWARD_TERMS = ("force", "contact_loss", "effort", "rate", "failure")
-DEFAULT_REWARD_WEIGHTS = {"force": 1.0, "contact_loss": 10.0, "effort": 0.01, "rate": 0.05, "failure": 1.0}
+REWARD_TERMS = ("force", "contact_loss", "effort", "rate", "failure", "force_hf")
+DEFAULT_REWARD_WEIGHTS = {"force": 1.0, "contact_loss": 10.0, "effort": 0.01, "rate": 0.05, "failure": 1.0,
+                          "force_hf": 0.0}
 SIGMA_SHARE = 0.3  # EN 50367: sigma_max = 0.3 F_m
 
 
@@ -58,22 +63,28 @@ def reward_weights(weights) -> dict[str, float]:
 def reward_terms(w: dict[str, float], pantograph_force_N: np.ndarray, collector_force_N: np.ndarray,
                  actuator_force_N: np.ndarray, max_force_N: float, action: np.ndarray,
                  previous_action: np.ndarray, target_N: float, steps_left: int = 0,
-                 failed: bool = False) -> dict[str, float]:
-    """The reward terms of one control step (arrays: one row per solver step of the step)."""
+                 failed: bool = False, raw_force_N: np.ndarray | None = None) -> dict[str, float]:
+    """The reward terms of one control step (arrays: one row per solver step of the step);
+    ``pantograph_force_N`` is the force the ``force`` term sees (low-passed where the environment
+    has a reward cutoff), ``raw_force_N`` the unfiltered one (None: the same)."""
     zero = 0.0
+    hf = zero
     if pantograph_force_N.size:
         dev = (pantograph_force_N - target_N) / (SIGMA_SHARE * target_N)
         force = -w["force"] * float(np.add.reduce(dev * dev, axis=None)) / dev.size
         loss = -w["contact_loss"] * float(np.count_nonzero(collector_force_N <= 0.0)) / collector_force_N.size
         rel = actuator_force_N / max_force_N
         effort = -w["effort"] * float(np.add.reduce(rel * rel, axis=None)) / rel.size
+        if w["force_hf"] and raw_force_N is not None:
+            d = (raw_force_N - pantograph_force_N) / (SIGMA_SHARE * target_N)
+            hf = -w["force_hf"] * float(np.add.reduce(d * d, axis=None)) / d.size
     else:  # the first solver step failed
         force = loss = effort = zero
     da = np.asarray(action, dtype=float) - np.asarray(previous_action, dtype=float)
     rate = -w["rate"] * float(np.add.reduce(da * da, axis=None)) / da.size
     failure = -w["failure"] * float(steps_left) if failed else zero
     return {"force": force + zero, "contact_loss": loss + zero, "effort": effort + zero, "rate": rate + zero,
-            "failure": failure + zero}
+            "failure": failure + zero, "force_hf": hf + zero}
 
 
 def total_reward(terms: dict[str, float]) -> float:

@@ -421,12 +421,13 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             if fast:
                 w = env.reward_weights
                 arr, total = np.empty((len(REWARD_TERMS), rows.size)), np.empty(rows.size)
-                reward(np.ascontiguousarray(F_rew), lam, act, a[sel], self._prev[sel], self._target[sel], w["force"],
-                       w["contact_loss"], w["effort"], w["rate"], SIGMA_SHARE, float(fmax), arr, total)
+                reward(np.ascontiguousarray(F_rew), F, lam, act, a[sel], self._prev[sel], self._target[sel],
+                       w["force"], w["contact_loss"], w["effort"], w["rate"], w["force_hf"], SIGMA_SHARE, float(fmax),
+                       arr, total)
                 got = dict(zip(REWARD_TERMS, arr))
             else:
                 got = reward_terms_batch(env.reward_weights, F_rew, Fc_ok, act_ok, fmax, a[full], self._prev[full],
-                                         self._target[full])
+                                         self._target[full], F_raw=F_ok)
             if all_ok:
                 terms = got
             else:
@@ -442,7 +443,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
                 F_rew, self._reward_zi[:, b] = sosfilt(env._reward_sos, F_pan, axis=0, zi=self._reward_zi[:, b])
             t_b = reward_terms(env.reward_weights, F_rew, self._rec_Fc[b, j0:j1], self._rec_act[b, j0:j1], fmax, a[b],
                                self._prev[b], float(self._target[b]), steps_left=int(self._n_steps[b] - self._k[b] + 1),
-                               failed=True)
+                               failed=True, raw_force_N=F_pan)
             for name in REWARD_TERMS:
                 terms[name][k] = t_b[name]
         rewards[sel] = total if fast else total_reward_batch(terms)

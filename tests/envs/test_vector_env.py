@@ -97,6 +97,12 @@ def test_training_randomisation_grouped_by_tension_on_two_threads():
     compare("pcenv/Pantograph-v0", 4, seed=3, threads=2, **SHORT["pcenv/Pantograph-v0"], **TRAINING)
 
 
+def test_the_fast_swing_reward_term_in_the_batch_is_the_single_envs():
+    """``force_hf`` (the part of the force the reward's low-pass takes out) in the compiled reward."""
+    compare("pcenv/Pantograph-v0", 3, seed=4, reward_cutoff_hz=20, reward_weights={"force_hf": 0.5},
+            surface_irregularity=dict(n_bumps=1, bump_height_m=0.005), **SHORT["pcenv/Pantograph-v0"])
+
+
 def test_privileged_observation_filters_noise_and_a_rate_limit():
     compare("pcenv/Pantograph-v0", 3, seed=5, observation="privileged", speed_kmh=[300.0, 380.0],
             sensor_cutoff_hz={"force_N": 50.0, "accel_ms2": 100.0}, sensor_noise_scale=2.0,
@@ -302,8 +308,10 @@ def test_memory_per_copy_is_reported():
 def test_a_failing_copy_ends_as_its_single_environment_and_the_others_go_on():
     """Copy 1's pantograph is thrown 20 m up in the middle of its episode (in both): the solver
     stops it as diverged; its last step (the failure penalty, the error, the observation) is the
-    single environment's, and the other copies step on unchanged."""
-    env_id, kw = "pcenv/PantographLite-v0", SHORT["pcenv/PantographLite-v0"]
+    single environment's, and the other copies step on unchanged (with the reward's low-pass and
+    its fast-swing term: the step where a copy fails takes the numpy reward)."""
+    env_id = "pcenv/PantographLite-v0"
+    kw = dict(SHORT[env_id], reward_cutoff_hz=20, reward_weights={"force_hf": 0.5})
     venv = make_vec(env_id, 3, **kw)
     singles = [gym.make(env_id, **kw).unwrapped for _ in range(3)]
     venv.reset(seed=6)
