@@ -42,7 +42,8 @@ ARGUMENTS = {
     "action_history_len": "past actions in the observation",
     "actuator": "dict or ActuatorParams: max_force_N=150 (saturation and action scale), lag_s=0.005, "
                 "delay_s=0.005 (whole solver steps), rate_limit_N_s=None, location='frame' or 'head'",
-    "reward_weights": "dict of weights for force (1), contact_loss (10), effort (0.01), rate (0.05), failure (1)",
+    "reward_weights": "dict of weights for force (1), contact_loss (10), effort (0.01), rate (0.05), failure (1), "
+                      "force_hf (0)",
     "target_force_N": "target mean contact force (N); None: EN 50367 F_m = 0.00097 v^2 + 70 N",
     "reward_cutoff_hz": "None (the force term uses the raw solver-rate force) or the cutoff (Hz) of a causal "
                         "2nd-order Butterworth low-pass applied to it first (e.g. 20, the EN 50367 band)",
