@@ -117,8 +117,9 @@ the target F_m (EN 50367: 0.00097 v^2 + 70 N) normalised by 0.3 F_m, averaged ov
 solver steps (raw force, or low-passed causally with `reward_cutoff_hz`); `contact_loss`, the
 share of solver-step collector samples with zero contact force;
 `effort`, (F_act / F_max)^2; `rate`, the squared change of the action; `failure`, the control
-steps left (this one included) when the solver fails. Each term is `info["reward_<name>"]`; they
-sum to the reward.
+steps left (this one included) when the solver fails; `force_hf` (weight 0 unless given), the
+squared part of the force that `reward_cutoff_hz`'s low-pass took out. Each term is
+`info["reward_<name>"]`; they sum to the reward.
 
 ## Starting State
 
