@@ -211,10 +211,21 @@ def cmd_benchmark(args) -> int:
     return 0
 
 
+def _batched_ids(args) -> tuple:
+    """The ids of ``--env`` (default: all three), each checked."""
+    from pcenv.envs.vector_benchmark import IDS
+
+    ids = IDS if args.env is None else tuple(args.env)
+    bad = [i for i in ids if i not in IDS]
+    if bad:
+        raise ConfigError("--env", bad[0], f"must be one of {list(IDS)}")
+    return ids
+
+
 def _benchmark_batched(args) -> int:
     """``pcenv benchmark --batched``: the vector environments against copies and threads."""
     from pcenv.benchmark import env_rates
-    from pcenv.envs.vector_benchmark import IDS, batched_rates, format_batched
+    from pcenv.envs.vector_benchmark import batched_rates, format_batched
     from pcenv.io import atomic_write_text
 
     lists = {}
@@ -230,11 +241,8 @@ def _benchmark_batched(args) -> int:
         raise ConfigError("--rounds", args.rounds, "is used by --targets only")
     if args.targets:
         return _benchmark_targets(args)
-    single = {e["id"]: e["steps_per_s"] for e in env_rates(args.quick) if e["id"] in (args.env or IDS)}
-    ids = IDS if args.env is None else tuple(args.env)
-    bad = [i for i in ids if i not in IDS]
-    if bad:
-        raise ConfigError("--env", bad[0], f"must be one of {list(IDS)}")
+    ids = _batched_ids(args)  # (checked before the single environments are timed)
+    single = {e["id"]: e["steps_per_s"] for e in env_rates(args.quick) if e["id"] in ids}
     rows = batched_rates(ids, sizes, threads, args.quick,
                          progress=None if args.quiet else (lambda r: print(
                              f"  done: {r['id']} N={r['n_envs']} threads={r['threads']}: "
@@ -247,16 +255,13 @@ def _benchmark_batched(args) -> int:
 
 def _benchmark_targets(args) -> int:
     """``pcenv benchmark --batched --targets``: the two ratios of the batched-environment issue."""
-    from pcenv.envs.vector_benchmark import IDS, TARGET_ROUNDS, format_targets, target_ratios
+    from pcenv.envs.vector_benchmark import TARGET_ROUNDS, format_targets, target_ratios
     from pcenv.io import atomic_write_text
 
     rounds = TARGET_ROUNDS if args.rounds is None else args.rounds
     if isinstance(rounds, bool) or rounds < 1:
         raise ConfigError("--rounds", rounds, "must be an integer >= 1")
-    ids = IDS if args.env is None else tuple(args.env)
-    bad = [i for i in ids if i not in IDS]
-    if bad:
-        raise ConfigError("--env", bad[0], f"must be one of {list(IDS)}")
+    ids = _batched_ids(args)
     rows = []
     for env_id in ids:
         rows.append(target_ratios(env_id, rounds=rounds, quick=args.quick))

@@ -6,16 +6,13 @@ import sys, time, json, subprocess, os
 import numpy as np
 
 def window(env_id, reps):
-    import gymnasium as gym, pcenv  # noqa
-    v = gym.make_vec(env_id, num_envs=64, vectorization_mode="vector_entry_point", threads=1)
+    from pcenv.envs.vector_benchmark import make_venv, warm_up
+    v = make_venv(env_id, 64, 1)
     a = np.zeros(v.action_space.shape, dtype=np.float32)
     b, rows = v.unwrapped._batch, np.arange(64)
     out = []
     for _ in range(reps):
-        v.reset(seed=0)
-        for _ in range(20):
-            v.step(a)
-        b.f_extra[:] = 0.0
+        warm_up(v, a)
         t0 = time.perf_counter()
         for _ in range(100):
             b.run(rows)

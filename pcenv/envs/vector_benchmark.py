@@ -32,14 +32,29 @@ WARMUP_STEPS = 20  # control steps before the timed window: every N is timed ove
 TIMED_STEPS = 100  # an episode (its first steps are cheaper: modes at rest are skipped)
 
 
-def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False, rounds: int = 3) -> dict:
-    """One row: env and kernel-only copy-steps per second over control steps 20-120 of an episode
-    (the best of ``rounds`` alternating rounds, each from a fresh reset), their ratio, bytes per copy."""
+def make_venv(env_id: str, n_copies: int, threads: int):
+    """The native vector environment of ``env_id`` timed here."""
     import gymnasium as gym
 
     import pcenv  # noqa: F401  (registers the ids)
 
-    venv = gym.make_vec(env_id, num_envs=n_copies, vectorization_mode="vector_entry_point", threads=threads)
+    return gym.make_vec(env_id, num_envs=n_copies, vectorization_mode="vector_entry_point", threads=threads)
+
+
+def warm_up(venv, action: np.ndarray) -> None:
+    """The start of every timed window: reset with seed 0, ``WARMUP_STEPS`` control steps of
+    ``action`` (0), then the batch's extra forces zeroed (action 0: the actuator's force is 0) for
+    kernel-only calls."""
+    venv.reset(seed=0)
+    for _ in range(WARMUP_STEPS):
+        venv.step(action)
+    venv.unwrapped._batch.f_extra[:] = 0.0
+
+
+def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False, rounds: int = 3) -> dict:
+    """One row: env and kernel-only copy-steps per second over control steps 20-120 of an episode
+    (the best of ``rounds`` alternating rounds, each from a fresh reset), their ratio, bytes per copy."""
+    venv = make_venv(env_id, n_copies, threads)
     u = venv.unwrapped
     n_calls = 20 if quick else TIMED_STEPS
     a = np.zeros(venv.action_space.shape, dtype=np.float32)
@@ -58,10 +73,7 @@ def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False,
     shares = []
     for _ in range(1 if quick else rounds):
         for timed in ("env", "kernel"):
-            venv.reset(seed=0)
-            for _ in range(WARMUP_STEPS):
-                venv.step(a)
-            batch.f_extra[:] = 0.0  # (action 0: the actuator's force is 0)
+            warm_up(venv, a)
             if timed == "env":
                 inside[0] = 0.0
                 batch.run = timed_run
@@ -93,22 +105,14 @@ class _Stepper:
     its compiled physics alone (``kernel``), each call timed on its own."""
 
     def __init__(self, env_id: str, n_copies: int, threads: int, what: str):
-        import gymnasium as gym
-
-        import pcenv  # noqa: F401  (registers the ids)
-
-        self.venv = gym.make_vec(env_id, num_envs=n_copies, vectorization_mode="vector_entry_point",
-                                 threads=threads)
+        self.venv = make_venv(env_id, n_copies, threads)
         self.what = what
         self.a = np.zeros(self.venv.action_space.shape, dtype=np.float32)
         self.batch, self.rows = self.venv.unwrapped._batch, np.arange(n_copies)
         self.total_s = 0.0
 
     def warm(self) -> None:
-        self.venv.reset(seed=0)
-        for _ in range(WARMUP_STEPS):
-            self.venv.step(self.a)
-        self.batch.f_extra[:] = 0.0  # (action 0: the actuator's force is 0)
+        warm_up(self.venv, self.a)
         self.total_s = 0.0
 
     def one(self) -> None:
