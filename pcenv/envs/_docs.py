@@ -43,7 +43,7 @@ ARGUMENTS = {
     "actuator": "dict or ActuatorParams: max_force_N=150 (saturation and action scale), lag_s=0.005, "
                 "delay_s=0.005 (whole solver steps), rate_limit_N_s=None, location='frame' or 'head'",
     "reward_weights": "dict of weights for force (1), contact_loss (10), effort (0.01), rate (0.05), failure (1), "
-                      "force_hf (0)",
+                      "force_hf (0), contact_margin (0)",
     "target_force_N": "target mean contact force (N); None: EN 50367 F_m = 0.00097 v^2 + 70 N",
     "reward_cutoff_hz": "None (the force term uses the raw solver-rate force) or the cutoff (Hz) of a causal "
                         "2nd-order Butterworth low-pass applied to it first (e.g. 20, the EN 50367 band)",
@@ -118,7 +118,9 @@ solver steps (raw force, or low-passed causally with `reward_cutoff_hz`); `conta
 share of solver-step collector samples with zero contact force;
 `effort`, (F_act / F_max)^2; `rate`, the squared change of the action; `failure`, the control
 steps left (this one included) when the solver fails; `force_hf` (weight 0 unless given), the
-squared part of the force that `reward_cutoff_hz`'s low-pass took out. Each term is
+squared part of the force that `reward_cutoff_hz`'s low-pass took out; `contact_margin` (weight 0
+unless given), the squared shortfall of each collector's raw force below half its share of F_m,
+relative to that floor. Each term is
 `info["reward_<name>"]`; they sum to the reward.
 
 ## Starting State

@@ -16,7 +16,7 @@ import numpy as np
 
 from pcenv.envs.batch_jit import SOURCE_CODES, actuate, readings
 from pcenv.envs.observation import SENSOR_GROUPS, scale_and_clip
-from pcenv.envs.reward import REWARD_TERMS, SIGMA_SHARE
+from pcenv.envs.reward import MARGIN_SHARE, REWARD_TERMS, SIGMA_SHARE
 from pcenv.envs.sensing import SensorLayout
 
 
@@ -79,8 +79,14 @@ def reward_terms_batch(w: dict, F: np.ndarray, Fc: np.ndarray, act: np.ndarray, 
     if w["force_hf"] and F_raw is not None:
         d = (F_raw - F) / scale
         hf = -w["force_hf"] * rowsum(d * d) / n
+    margin = zero
+    if w["contact_margin"]:
+        n_c = Fc.shape[2] // F.shape[2]
+        g = np.maximum(0.0, 1.0 - Fc / (MARGIN_SHARE * target_N[:, None, None] / n_c))
+        per_step = np.add.reduce(g * g, axis=2)  # (B, n_sub), then over the steps: as reward_terms
+        margin = -w["contact_margin"] * np.add.reduce(per_step, axis=1) / g[0].size
     return {"force": force + 0.0, "contact_loss": loss + 0.0, "effort": effort + 0.0, "rate": rate + 0.0,
-            "failure": zero, "force_hf": hf + 0.0}
+            "failure": zero, "force_hf": hf + 0.0, "contact_margin": margin + 0.0}
 
 
 def total_reward_batch(terms: dict) -> np.ndarray:

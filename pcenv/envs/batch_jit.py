@@ -87,10 +87,10 @@ def record(rows, step0, dt, i0, lam_c, normal_y, flat, n_p, nc, f_act, rec_t, re
 
 
 @njit(cache=True)
-def reward(F_rew, F_raw, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_rate, w_hf, sigma_share, fmax,
-           terms, total):
+def reward(F_rew, F_raw, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_rate, w_hf, w_margin, sigma_share,
+           margin_share, fmax, terms, total):
     """:func:`pcenv.envs.batch.reward_terms_batch` and :func:`~pcenv.envs.batch.total_reward_batch`
-    per copy k (arrays indexed by k): terms (6, k) in the order of REWARD_TERMS, failure 0; F_rew
+    per copy k (arrays indexed by k): terms (7, k) in the order of REWARD_TERMS, failure 0; F_rew
     the force the ``force`` term sees, F_raw the unfiltered one (``force_hf`` where w_hf is not 0)."""
     n_k, n_sub, n_p = F_rew.shape
     n_c = Fc.shape[2]
@@ -117,6 +117,15 @@ def reward(F_rew, F_raw, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_
             for j in range(n_c):
                 if Fc[k, s, j] <= 0.0:
                     cnt += 1
+        sm = 0.0
+        if w_margin != 0.0:
+            floor = margin_share * t / (n_c // n_p)
+            for s in range(n_sub):
+                row = 0.0
+                for j in range(n_c):
+                    g = max(0.0, 1.0 - Fc[k, s, j] / floor)
+                    row = row + g * g
+                sm = sm + row
         sr = 0.0
         for p in range(n_p):
             da = a[k, p] - prev[k, p]
@@ -127,8 +136,9 @@ def reward(F_rew, F_raw, Fc, act, a, prev, target, w_force, w_loss, w_effort, w_
         rate = -w_rate * sr / n_p + 0.0
         hf = -w_hf * sh / (n_sub * n_p) + 0.0 if w_hf != 0.0 else 0.0
         terms[0, k], terms[1, k], terms[2, k], terms[3, k], terms[4, k] = force, loss, effort, rate, 0.0
-        terms[5, k] = hf
-        total[k] = ((((((0.0 + force) + loss) + effort) + rate) + 0.0) + hf)
+        margin = -w_margin * sm / (n_sub * n_c) + 0.0 if w_margin != 0.0 else 0.0
+        terms[5, k], terms[6, k] = hf, margin
+        total[k] = (((((((0.0 + force) + loss) + effort) + rate) + 0.0) + hf) + margin)
 
 
 @njit(cache=True)

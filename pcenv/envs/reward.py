@@ -13,6 +13,12 @@ Per control step (means over its solver steps and over the pantographs or collec
   low-pass (``reward_cutoff_hz``) takes out of the ``force`` term (so 0 without one): a weight
   between 0 and 1 prices the fast swings (a contact loss after a bump is a ~100 Hz dip) without
   giving the slow ones up; default 0. Last in the order, so that the others sum as before.
+- ``contact_margin``: -w * mean((max(0, 1 - F_c / F_floor))^2) over the (solver step, collector)
+  samples of the unfiltered collector force F_c, F_floor = 0.5 F_m / (collectors per pantograph):
+  a smooth price on a collector's force nearing zero, where ``contact_loss`` counts only the samples
+  already lost (1 at F_c = 0, as a lost sample there; 0 above half a collector's share of F_m);
+  default 0. After ``force_hf`` for the same reason. Summed per solver step over the collectors,
+  then over the steps (each sum in order, as the compiled batch adds them).
 """
 
 from __future__ import annotations
@@ -24,10 +30,11 @@ import numpy as np
 from pcenv.config.loader import ArgumentError, lenient_float
 from pcenv.errors import ConfigError
 
-REWARD_TERMS = ("force", "contact_loss", "effort", "rate", "failure", "force_hf")
+REWARD_TERMS = ("force", "contact_loss", "effort", "rate", "failure", "force_hf", "contact_margin")
 DEFAULT_REWARD_WEIGHTS = {"force": 1.0, "contact_loss": 10.0, "effort": 0.01, "rate": 0.05, "failure": 1.0,
-                          "force_hf": 0.0}
+                          "force_hf": 0.0, "contact_margin": 0.0}
 SIGMA_SHARE = 0.3  # EN 50367: sigma_max = 0.3 F_m
+MARGIN_SHARE = 0.5  # contact_margin's floor: this share of a collector's part of F_m
 
 
 def target_mean_force_N(speed_kmh):
@@ -68,7 +75,7 @@ def reward_terms(w: dict[str, float], pantograph_force_N: np.ndarray, collector_
     ``pantograph_force_N`` is the force the ``force`` term sees (low-passed where the environment
     has a reward cutoff), ``raw_force_N`` the unfiltered one (None: the same)."""
     zero = 0.0
-    hf = zero
+    hf = margin = zero
     if pantograph_force_N.size:
         dev = (pantograph_force_N - target_N) / (SIGMA_SHARE * target_N)
         force = -w["force"] * float(np.add.reduce(dev * dev, axis=None)) / dev.size
@@ -78,13 +85,18 @@ def reward_terms(w: dict[str, float], pantograph_force_N: np.ndarray, collector_
         if w["force_hf"] and raw_force_N is not None:
             d = (raw_force_N - pantograph_force_N) / (SIGMA_SHARE * target_N)
             hf = -w["force_hf"] * float(np.add.reduce(d * d, axis=None)) / d.size
+        if w["contact_margin"]:
+            n_c = collector_force_N.shape[1] // pantograph_force_N.shape[1]
+            g = np.maximum(0.0, 1.0 - collector_force_N / (MARGIN_SHARE * target_N / n_c))
+            per_step = np.add.reduce(g * g, axis=1)  # (each sum in order: fewer than 8 terms)
+            margin = -w["contact_margin"] * float(np.add.reduce(per_step, axis=None)) / g.size
     else:  # the first solver step failed
         force = loss = effort = zero
     da = np.asarray(action, dtype=float) - np.asarray(previous_action, dtype=float)
     rate = -w["rate"] * float(np.add.reduce(da * da, axis=None)) / da.size
     failure = -w["failure"] * float(steps_left) if failed else zero
     return {"force": force + zero, "contact_loss": loss + zero, "effort": effort + zero, "rate": rate + zero,
-            "failure": failure + zero, "force_hf": hf + zero}
+            "failure": failure + zero, "force_hf": hf + zero, "contact_margin": margin + zero}
 
 
 def total_reward(terms: dict[str, float]) -> float:

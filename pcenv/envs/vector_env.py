@@ -37,7 +37,7 @@ from pcenv.envs.batch import BatchActuator, BatchSensing, NoiseStreams, reward_t
 from pcenv.envs.batch_jit import SEQUENTIAL_MAX, clip_actions, mean_over_steps, observe, record, reward
 from pcenv.envs.episode import episode_metrics, positions_m
 from pcenv.envs.pantograph_env import DoublePantographEnv, PantographEnv, PantographLiteEnv, _short
-from pcenv.envs.reward import REWARD_TERMS, SIGMA_SHARE, reward_terms
+from pcenv.envs.reward import MARGIN_SHARE, REWARD_TERMS, SIGMA_SHARE, reward_terms
 from pcenv.solver.modal import ModalStepper
 from pcenv.solver.modal.batch import GroupedBatch
 
@@ -148,7 +148,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             self._idx[i, :p.idx_p.size], self._w[i, :p.idx_p.size] = p.idx_p, p.w
         # the compiled record and reward add a step's samples in order: what numpy does below 8 terms
         n_p, n_sub = self.n_pantographs, env.n_substeps
-        self._compiled = max(n_sub * n_p, n_sub, env.n_collectors) <= SEQUENTIAL_MAX
+        self._compiled = max(n_sub * n_p, n_sub, n_p * env.n_collectors) <= SEQUENTIAL_MAX
         self._filt = {g: np.zeros((B,) + v.shape) for g, v in env._ep.filt.items()}
         if env.reward_cutoff_hz is not None:
             zi = env._ep.reward_zi
@@ -422,8 +422,8 @@ class PantographVectorEnv(gym.vector.VectorEnv):
                 w = env.reward_weights
                 arr, total = np.empty((len(REWARD_TERMS), rows.size)), np.empty(rows.size)
                 reward(np.ascontiguousarray(F_rew), F, lam, act, a[sel], self._prev[sel], self._target[sel],
-                       w["force"], w["contact_loss"], w["effort"], w["rate"], w["force_hf"], SIGMA_SHARE, float(fmax),
-                       arr, total)
+                       w["force"], w["contact_loss"], w["effort"], w["rate"], w["force_hf"], w["contact_margin"],
+                       SIGMA_SHARE, MARGIN_SHARE, float(fmax), arr, total)
                 got = dict(zip(REWARD_TERMS, arr))
             else:
                 got = reward_terms_batch(env.reward_weights, F_rew, Fc_ok, act_ok, fmax, a[full], self._prev[full],

@@ -103,6 +103,14 @@ def test_the_fast_swing_reward_term_in_the_batch_is_the_single_envs():
             surface_irregularity=dict(n_bumps=1, bump_height_m=0.005), **SHORT["pcenv/Pantograph-v0"])
 
 
+@pytest.mark.parametrize("env_id", ["pcenv/Pantograph-v0", "pcenv/DoublePantograph-v0"])
+def test_the_contact_margin_term_in_the_batch_is_the_single_envs(env_id):
+    """``contact_margin`` in the compiled reward: per solver step over the collectors (four on the
+    Double: eight samples a step, summed in two ordered stages as the single environment does)."""
+    compare(env_id, 2, seed=7, reward_weights={"contact_margin": 5.0},
+            surface_irregularity=dict(n_bumps=2, bump_height_m=0.008), **SHORT[env_id])
+
+
 def test_privileged_observation_filters_noise_and_a_rate_limit():
     compare("pcenv/Pantograph-v0", 3, seed=5, observation="privileged", speed_kmh=[300.0, 380.0],
             sensor_cutoff_hz={"force_N": 50.0, "accel_ms2": 100.0}, sensor_noise_scale=2.0,
@@ -309,9 +317,9 @@ def test_a_failing_copy_ends_as_its_single_environment_and_the_others_go_on():
     """Copy 1's pantograph is thrown 20 m up in the middle of its episode (in both): the solver
     stops it as diverged; its last step (the failure penalty, the error, the observation) is the
     single environment's, and the other copies step on unchanged (with the reward's low-pass and
-    its fast-swing term: the step where a copy fails takes the numpy reward)."""
+    its fast-swing and margin terms: the step where a copy fails takes the numpy reward)."""
     env_id = "pcenv/PantographLite-v0"
-    kw = dict(SHORT[env_id], reward_cutoff_hz=20, reward_weights={"force_hf": 0.5})
+    kw = dict(SHORT[env_id], reward_cutoff_hz=20, reward_weights={"force_hf": 0.5, "contact_margin": 5.0})
     venv = make_vec(env_id, 3, **kw)
     singles = [gym.make(env_id, **kw).unwrapped for _ in range(3)]
     venv.reset(seed=6)
