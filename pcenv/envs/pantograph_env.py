@@ -625,6 +625,9 @@ class PantographEnv(gym.Env):
             from scipy.signal import sosfilt
 
             F_rew, ep.reward_zi = sosfilt(self._reward_sos, F_pan, axis=0, zi=ep.reward_zi)
+            # (sosfilt along axis 0 returns a column-major view, which numpy's sums would add column
+            # by column: in rows, the order of every other sum of the step's samples and the batch's)
+            F_rew = np.ascontiguousarray(F_rew)
         terms = reward_terms(
             self.reward_weights, F_rew, ep.rec_Fc[i0:i1], ep.rec_act[i0:i1],
             self.actuator_params.max_force_N, a, ep.prev_action, ep.target_N,

@@ -5,14 +5,16 @@ makes a :class:`PantographVectorEnv` (likewise for the other ids). Every copy is
 environment made with ``kwargs``: its episodes are drawn and reset by that environment's own code,
 from the copy's own random generator (seeded like :class:`gymnasium.vector.SyncVectorEnv` seeds
 its environments: ``seed + i``, or a list of seeds), and its state is loaded into a slot of a
-:class:`pcenv.solver.modal.batch.ModalBatch`. A step advances every copy in one call of the
-compiled kernel (``threads`` hands the copies out to that many threads), with the actuator before
-it and the record, reward and mean force after it compiled too (:mod:`pcenv.envs.batch_jit`, where
-every sum of a step's samples has fewer than eight terms); without sensor low-pass (the default) the
-sensors, noise, histories and observation are one compiled pass as well (``observe``), otherwise
-numpy over the copies (:mod:`pcenv.envs.batch`); ``info`` is numpy. Copy i gives the numbers of a single
-environment reset with copy i's seed and stepped with copy i's actions, to the bit
-(``tests/envs/test_vector_env.py``).
+:class:`pcenv.solver.modal.batch.ModalBatch`. A step is one compiled call per chunk of copies
+(:mod:`pcenv.envs.fused_step`; ``threads`` hands the chunks out to that many threads): the actuator,
+the kernel's solver steps, the record, the reward (and its low-pass), sensors, noise, histories,
+observation and mean force, so the end of a step runs on the threads beside the physics. That path
+applies where every sum of a step's samples has fewer than eight terms (numpy adds those in order)
+and there is neither sensor low-pass nor the privileged wire signals; otherwise the actuator and
+the kernel are compiled and the rest is numpy over the copies (:mod:`pcenv.envs.batch`, compiled
+record, reward and observation where exact). A copy whose solver fails ends its step on the numpy
+path. ``info`` is numpy. Copy i gives the numbers of a single environment reset with copy i's seed
+and stepped with copy i's actions, to the bit (``tests/envs/test_vector_env.py``).
 
 Each tension scale is another catenary (another modal model): copies are grouped by tension, one
 batch per level of ``tension_scale_levels``; a step calls the kernel once per group in use (the
@@ -32,10 +34,10 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from pcenv.config.loader import ArgumentError
-from pcenv.envs.actuator import action_to_command_N
 from pcenv.envs.batch import BatchActuator, BatchSensing, NoiseStreams, reward_terms_batch, total_reward_batch
 from pcenv.envs.batch_jit import SEQUENTIAL_MAX, clip_actions, mean_over_steps, observe, record, reward
 from pcenv.envs.episode import episode_metrics, positions_m
+from pcenv.envs.fused_step import INFO_LAYOUT, STEP_ROWS, StepBuffers
 from pcenv.envs.pantograph_env import DoublePantographEnv, PantographEnv, PantographLiteEnv, _short
 from pcenv.envs.reward import MARGIN_SHARE, REWARD_TERMS, SIGMA_SHARE, reward_terms
 from pcenv.solver.modal import ModalStepper
@@ -112,9 +114,13 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         self._rngs = [None] * B
         self._batch = GroupedBatch(B, env.n_substeps, self.threads, max_groups=len(self._levels))
         self._set_up = False
+        self._fusable = False  # the whole step in one compiled call (fused_step), set at the first reset
+        self._bufs: StepBuffers | None = None
         self._act: BatchActuator | None = None
         self._sense: BatchSensing | None = None
         self._started = np.zeros(B, dtype=bool)
+        self._all_started = False
+        self._every = np.arange(B)  # (the rows of a step where no copy resets)
         self._done = np.zeros(B, dtype=bool)
         self._k = np.zeros(B, dtype=np.int64)
         self._n_steps = np.zeros(B, dtype=np.int64)
@@ -149,6 +155,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         # the compiled record and reward add a step's samples in order: what numpy does below 8 terms
         n_p, n_sub = self.n_pantographs, env.n_substeps
         self._compiled = max(n_sub * n_p, n_sub, n_p * env.n_collectors) <= SEQUENTIAL_MAX
+        self._fusable = self._compiled and not env.sensing.filtering and not env.sensing.wire
         self._filt = {g: np.zeros((B,) + v.shape) for g, v in env._ep.filt.items()}
         if env.reward_cutoff_hz is not None:
             zi = env._ep.reward_zi
@@ -166,6 +173,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
                 new[key][:, :self._rec_len] = old
         self._rec_t, self._rec_F, self._rec_Fc, self._rec_act = new["t"], new["F"], new["Fc"], new["act"]
         self._rec_len = n_rec
+        self._bufs = None  # (the fused step's buffers hold the records)
 
     # ------------------------------------------------------------------ reset
     def reset(self, *, seed=None, options=None):
@@ -280,18 +288,19 @@ class PantographVectorEnv(gym.vector.VectorEnv):
     def step(self, actions):
         self._check_open()
         B = self.num_envs
-        if not self._started.all():
-            raise RuntimeError("call reset() before step() (every copy must have been reset)")
+        if not self._all_started:
+            if not self._started.all():
+                raise RuntimeError("call reset() before step() (every copy must have been reset)")
+            self._all_started = True
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            resetting = self._done.copy()
+            resetting = self._done.copy() if self._done.any() else None
         else:
             resetting = np.zeros(B, dtype=bool)
             if self._done.any():
                 b = int(np.flatnonzero(self._done)[0])
                 raise RuntimeError(f"copy {b}'s episode is over; with autoreset_mode 'disabled' reset it first "
                                    "(reset(options={'reset_mask': mask}))")
-        run = ~resetting
-        rows = np.flatnonzero(run)
+        rows = self._every if resetting is None or not resetting.any() else np.flatnonzero(~resetting)
         a = self._check_actions(actions, rows)
         obs = np.zeros((B,) + self.single_observation_space.shape, dtype=np.float32)
         rewards = np.zeros(B)
@@ -339,16 +348,140 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         return out
 
     def _advance(self, a, rows, obs, rewards, terminated, truncated, infos) -> None:
-        """One control step of the copies ``rows`` (the single environment's ``_advance`` per copy):
-        the copies that complete their solver steps in bulk, a copy whose solver failed on its own."""
+        """One control step of the copies ``rows`` (the single environment's ``_advance`` per copy).
+        Where :mod:`pcenv.envs.fused_step` applies, the whole step in one compiled call per chunk of
+        copies (on the batch's threads), a copy whose solver failed finished by :meth:`_end_numpy`;
+        otherwise the actuator and the kernel, then :meth:`_end_numpy` for all."""
+        env, batch = self.env, self._batch
+        n_sub, fmax = env.n_substeps, env.actuator_params.max_force_N
+        sel = slice(None) if rows.size == self.num_envs else rows  # (views where every copy steps)
+        cmd = a * float(fmax)  # (action_to_command_N's numbers: ``a`` is clipped already)
+        z = self._noise.take(sel)  # (the draws do not depend on the step: taken first)
+        step0 = batch.step[sel].copy()
+        if not self._fusable:
+            f_act = self._act.run(cmd, n_sub, batch.f_extra, self._idx, self._w, self._n_idx)  # (B, n_sub, n_p)
+            out = batch.run(rows)
+            self._end_numpy(a, rows, cmd, f_act, step0, out, z, obs, rewards, terminated, truncated, infos)
+            return
+        S = self._buffers()
+        S.cmd[sel], S.a[sel], S.z[sel] = cmd[sel], a[sel], z
+        S.head[0] = act_head = self._act._head
+        out = batch.run(rows, STEP_ROWS, (S,))
+        delay = self._act.delay_steps
+        self._act._head = (act_head + n_sub) % delay if delay else act_head
+        ok = S.ok if rows.size == self.num_envs else S.ok[rows]
+        if ok.all():
+            self._end_fused(rows, obs, rewards, truncated, infos)
+            return
+        k_ok = np.flatnonzero(ok)
+        if k_ok.size:
+            self._end_fused(rows[k_ok], obs, rewards, truncated, infos)
+        k_bad = np.flatnonzero(~ok)
+        self._end_numpy(a, rows[k_bad], cmd, S.f_act, step0[k_bad], out, z[k_bad], obs, rewards, terminated,
+                        truncated, infos)
+
+    def _buffers(self) -> StepBuffers:
+        """The fused step's buffers (made again after the records grew)."""
+        if self._bufs is not None:
+            return self._bufs
+        env, B, n_p = self.env, self.num_envs, self.n_pantographs
+        n_sub = env.n_substeps
+        act, sense, lay, f = self._act, self._sense, self._sense.layout, self._filt
+        n_acc = lay.acc_rows.shape[0]
+        sensing, w = env.sensing, env.reward_weights
+        use_sos = env.reward_cutoff_hz is not None
+        n_sec = env._reward_sos.shape[0] if use_sos else 0
+        self._bufs = StepBuffers(
+            cmd=np.zeros((B, n_p)), a=np.zeros((B, n_p)), z=np.zeros((B, self._noise.n_noisy)),
+            head=np.zeros(1, dtype=np.int64), force=act.force_N, line=act._line, k_act=float(act._k),
+            dmax=float(act._max_step) if act._max_step != np.inf else 0.0, limited=bool(act._max_step != np.inf),
+            fmax=float(env.actuator_params.max_force_N), idx=self._idx, w_dir=self._w, n_idx=self._n_idx,
+            f_act=np.zeros((B, n_sub, n_p)), n_rec=self._n_rec, flat=bool(self._flat), nc=int(env.n_collectors),
+            rec_t=self._rec_t, rec_Fc=self._rec_Fc, rec_F=self._rec_F, rec_act=self._rec_act,
+            lam=np.zeros((B, n_sub, self.n_coll)), F=np.zeros((B, n_sub, n_p)), use_sos=use_sos,
+            sos=np.ascontiguousarray(env._reward_sos, dtype=float) if use_sos else np.zeros((0, 6)),
+            zi=self._reward_zi if use_sos else np.zeros((0, B, 2, n_p)), F_rew=np.zeros((B, n_sub, n_p)),
+            target=self._target,
+            weights=np.array([w["force"], w["contact_loss"], w["effort"], w["rate"], w["force_hf"],
+                              w["contact_margin"]], dtype=float),
+            sigma_share=float(SIGMA_SHARE), margin_share=float(MARGIN_SHARE), prev=self._prev,
+            terms=np.zeros((len(REWARD_TERMS), B)), total=np.zeros(B), lo=lay.lo, n=lay.n, acc_rows=lay.acc_rows,
+            acc_pan=lay.acc_pan, frame=lay.frame, mass=sense.mass, filt_F=f["force_N"], filt_a=f["accel_ms2"],
+            filt_d=f["frame_disp_m"], filt_v=f["frame_vel_ms"], filt_u=f["actuator_N"],
+            noise_std=sensing.noise_std, noise_grp=sense.noise_grp, noise_idx=sense.noise_idx,
+            speed_m_s=self._speed_m_s, speed_kmh=self._speed_kmh, t_now=np.zeros(B), start_m=float(env.start_m),
+            offsets=sense.offsets, span_m=float(sensing.span_m), ft_hist=self._ft_hist, act_hist=self._act_hist,
+            wire_up=np.zeros((B, 0)), wire_vel=np.zeros((B, 0)), code=sense.code, index=sense.index,
+            scale=sensing.scale, low=sensing.low, high=sensing.high, x=np.zeros((B, n_p)),
+            obs=np.zeros((B,) + self.single_observation_space.shape, dtype=np.float32), mean_F=np.zeros((B, n_p)),
+            ok=np.zeros(B, dtype=bool), info=np.zeros((B, INFO_LAYOUT(n_p, env.n_collectors)[-1][2])),
+            acc=np.zeros((B, 1, n_acc)), disp=np.zeros((B, 1, n_p)), vel=np.zeros((B, 1, n_p)), meas=np.zeros((B, 5, max(n_acc, n_p))),
+            sin=np.zeros((B, n_p)), cos=np.zeros((B, n_p)))
+        return self._bufs
+
+    def _end_fused(self, rows, obs, rewards, truncated, infos) -> None:
+        """The end of a fused step for the copies ``rows``, which completed it: its results read
+        back from the buffers (``info`` from the one block the call wrote, copied once), the
+        episodes that reached their last step ended."""
+        S, B = self._bufs, self.num_envs
+        n = rows.size
+        sel = slice(None) if n == B else rows
+        self._k[sel] += 1
+        trunc = self._k[sel] >= self._n_steps[sel]
+        truncated[sel] = trunc
+        rewards[sel] = S.total[sel]
+        obs[sel] = S.obs[sel]
+        block = S.info.copy() if n == B else S.info[rows]  # (fresh arrays: the values are views of it)
+        values = {}
+        for key, j0, j1, shape in INFO_LAYOUT(self.n_pantographs, self.env.n_collectors):
+            values[key] = block[:, j0] if not shape else block[:, j0:j1].reshape((n,) + shape)
+            if key == "contact_force_N":  # (added up as numpy adds them, after it in the info)
+                values["pantograph_force_N"] = values[key].sum(axis=2)
+        self._put_values(infos, values, rows, copied=True)
+        if trunc.any():
+            self._end_episodes(rows, np.zeros(n, dtype=bool), trunc, infos)
+
+    def _put_values(self, infos: dict, values: dict, rows: np.ndarray, copied: bool = False) -> None:
+        """Per-copy ``values`` (arrays over ``rows``) into the vector ``infos`` with their masks
+        (added to what an earlier part of the step put there); ``copied``: the values are this
+        step's own arrays already (else copied: some are views of the copies' state)."""
+        B = self.num_envs
+        every = np.ones(B, dtype=bool) if rows.size == B else None
+        for key, v in values.items():
+            have = infos.get(key)
+            if have is None and every is not None:
+                infos[key], infos[f"_{key}"] = (v if copied else np.array(v)), every.copy()
+                continue
+            if have is None:
+                have = infos[key] = np.zeros((B,) + v.shape[1:], dtype=v.dtype)
+                infos[f"_{key}"] = np.zeros(B, dtype=bool)
+            have[rows] = v
+            infos[f"_{key}"][rows] = True
+
+    def _end_episodes(self, rows, term, trunc, infos) -> None:
+        """Stop the noise of the copies whose episodes ended; ``episode_metrics`` of those truncated."""
+        env = self.env
+        ended = term | trunc
+        if not ended.any():
+            return
+        for b in rows[ended].tolist():
+            self._noise.stop(b)
+        for b in rows[trunc].tolist():
+            n_b = int(self._n_rec[b])
+            metrics = episode_metrics(self._rec_t[b, :n_b], self._rec_F[b, :n_b], self._rec_act[b, :n_b],
+                                      float(self._speed_m_s[b]), env.start_m, env.offsets_m, env.section_m,
+                                      env.scenario.band_hz)
+            self._add_info(infos, {"episode_metrics": metrics}, b)
+
+    def _end_numpy(self, a, rows, cmd, f_act, step0, out, z, obs, rewards, terminated, truncated, infos) -> None:
+        """The end of a control step of the copies ``rows`` after the kernel (``out``), numpy over
+        the copies (the compiled record, reward and observation where every copy completed its steps
+        and the sums are exact); ``f_act`` (B, n_sub, n_p) the applied forces, ``step0`` and ``z``
+        the copies' solver steps before the call and noise draws."""
         env, batch, B = self.env, self._batch, self.num_envs
         n_p, nc, n_sub, fmax = self.n_pantographs, env.n_collectors, env.n_substeps, env.actuator_params.max_force_N
         every = rows.size == B
         sel = slice(None) if every else rows  # (views where every copy steps)
-        cmd = action_to_command_N(a, fmax)
-        f_act = self._act.run(cmd, n_sub, batch.f_extra, self._idx, self._w, self._n_idx)  # (B, n_sub, n_p)
-        step0 = batch.step[sel].copy()
-        out = batch.run(rows)
         done_sub = out.done[sel]
         ok = done_sub == n_sub
         all_ok = bool(ok.all())
@@ -441,6 +574,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
                 from scipy.signal import sosfilt
 
                 F_rew, self._reward_zi[:, b] = sosfilt(env._reward_sos, F_pan, axis=0, zi=self._reward_zi[:, b])
+                F_rew = np.ascontiguousarray(F_rew)  # (as the single environment's)
             t_b = reward_terms(env.reward_weights, F_rew, self._rec_Fc[b, j0:j1], self._rec_act[b, j0:j1], fmax, a[b],
                                self._prev[b], float(self._target[b]), steps_left=int(self._n_steps[b] - self._k[b] + 1),
                                failed=True, raw_force_N=F_pan)
@@ -451,7 +585,6 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         t_now = batch.step[sel] * batch.dt_s  # (the stepper's t_s)
         n = rows.size
         if compiled_end:
-            z = self._noise.take(sel)
             wire = self._wire(rows, t_now) if sensing.wire else (np.empty((n, 0)), np.empty((n, 0)))
             x = np.empty((n, n_p))
             lay, f = sense.layout, self._filt
@@ -462,7 +595,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
                     wire[1], sense.code, sense.index, sensing.scale, sensing.low, sensing.high, self._prev, x, obs)
             true = {"contact_N": last_Fc, "actuator_N": last_act}
         else:
-            meas = sense.measure(self._filt, sel, self._noise.take(sel))
+            meas = sense.measure(self._filt, sel, z)
             self._prev[sel] = a[sel]
             if env.action_history_len:
                 self._act_hist[sel, 1:] = self._act_hist[sel, :-1].copy()
@@ -498,28 +631,10 @@ class PantographVectorEnv(gym.vector.VectorEnv):
                   "speed_kmh": self._speed_kmh[sel]}
         for name in REWARD_TERMS:
             values[f"reward_{name}"] = terms[name]
-        mask = np.zeros(B, dtype=bool)
-        mask[rows] = True
-        for key, v in values.items():
-            if every:
-                arr = np.array(v)  # (a copy: some are views of the copies' state)
-            else:
-                arr = np.zeros((B,) + v.shape[1:], dtype=v.dtype)
-                arr[rows] = v
-            infos[key], infos[f"_{key}"] = arr, mask.copy()
+        self._put_values(infos, values, rows)
         for b in failed.tolist():
             self._add_info(infos, {"error": str(batch.error(b))}, b)
-        ended = term | trunc
-        if not ended.any():
-            return
-        for b in rows[ended].tolist():
-            self._noise.stop(b)
-        for b in rows[trunc].tolist():
-            n_b = int(self._n_rec[b])
-            metrics = episode_metrics(self._rec_t[b, :n_b], self._rec_F[b, :n_b], self._rec_act[b, :n_b],
-                                      float(self._speed_m_s[b]), env.start_m, env.offsets_m, env.section_m,
-                                      env.scenario.band_hz)
-            self._add_info(infos, {"episode_metrics": metrics}, b)
+        self._end_episodes(rows, term, trunc, infos)
 
     def _wire(self, rows: np.ndarray, t_s: np.ndarray):
         """Contact-wire uplift and velocity under each collector of the copies (privileged mode)."""

@@ -55,3 +55,22 @@ def test_readings_add_each_pantographs_products_in_order():
                 assert acc[b, r] == seq(row, PDD[b, sl])
                 r += 1
             assert disp[b, i] == seq(p.frame, P[b, sl]) and vel[b, i] == seq(p.frame, PD[b, sl])
+
+
+def test_the_compiled_low_pass_is_scipys_sosfilt_to_the_bit():
+    """batch_jit.sos_filter against scipy.signal.sosfilt (axis 1 of (copies, steps, pantographs),
+    its state updated in place) on random forces and states: the same numbers, not close ones."""
+    from scipy.signal import butter, sosfilt
+
+    from pcenv.envs.batch_jit import sos_filter
+
+    rng = np.random.default_rng(0)
+    for order, cutoff_hz in ((2, 20.0), (4, 50.0)):
+        sos = butter(order, cutoff_hz, fs=1000.0, output="sos")
+        for _ in range(50):
+            F = rng.normal(190.0, 60.0, (5, 2, 2))
+            zi = rng.normal(0.0, 50.0, (sos.shape[0], 5, 2, 2))
+            want, want_zi = sosfilt(sos, F, axis=1, zi=zi)
+            got, got_zi = np.empty_like(F), zi.copy()
+            sos_filter(sos, F, got_zi, got)
+            assert np.array_equal(got, want) and np.array_equal(got_zi, want_zi)

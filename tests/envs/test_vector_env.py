@@ -45,10 +45,13 @@ def _pick(vector_value, b):
     return vector_value[b]
 
 
-def compare(env_id, n_copies, seed, n_steps=None, threads=1, loose=(), **kwargs):
+def compare(env_id, n_copies, seed, n_steps=None, threads=1, loose=(), fused=True, **kwargs):
     """Step the vector env and n single envs side by side (next-step autoreset on both); returns
-    the largest difference of the ``loose`` info keys (all else must be equal to the bit)."""
+    the largest difference of the ``loose`` info keys (all else must be equal to the bit).
+    ``fused=False``: the vector env's numpy end of step, where it would take the fused one."""
     venv = make_vec(env_id, n_copies, threads=threads, **kwargs)
+    if not fused:
+        venv.unwrapped._fusable = False
     singles = [gym.make(env_id, **kwargs).unwrapped for _ in range(n_copies)]
     obs, info = venv.reset(seed=seed)
     for b, env in enumerate(singles):
@@ -89,6 +92,25 @@ def compare(env_id, n_copies, seed, n_steps=None, threads=1, loose=(), **kwargs)
 @pytest.mark.parametrize("env_id", list(SHORT))
 def test_every_copy_is_its_single_environment_to_the_bit(env_id):
     compare(env_id, 3 if env_id != "pcenv/DoublePantograph-v0" else 2, seed=11, **SHORT[env_id])
+
+
+@pytest.mark.parametrize("env_id", ["pcenv/Pantograph-v0", "pcenv/DoublePantograph-v0"])
+def test_the_numpy_end_of_step_is_the_single_envs_too(env_id):
+    """The path that the fused step replaces (actuator and kernel, then the end of the step outside
+    the kernel's call): kept for sensor low-pass and the privileged signals, and equal to the bit."""
+    venv = make_vec(env_id, 2, **SHORT[env_id])
+    venv.reset(seed=0)
+    assert venv.unwrapped._fusable  # (the default takes the fused step)
+    venv.close()
+    compare(env_id, 2, seed=12, fused=False, reward_cutoff_hz=20, **SHORT[env_id])
+
+
+def test_the_reward_low_pass_of_two_pantographs_is_the_single_envs():
+    """The compiled low-pass (scipy's sosfilt recursion) and the force term's sum over two
+    pantographs: the single environment adds the filtered samples in rows (sosfilt along axis 0
+    returns a column-major view, whose sum numpy took column by column before session 19)."""
+    compare("pcenv/DoublePantograph-v0", 2, seed=12, reward_cutoff_hz=20, reward_weights={"force_hf": 0.5},
+            **SHORT["pcenv/DoublePantograph-v0"])
 
 
 def test_training_randomisation_grouped_by_tension_on_two_threads():

@@ -126,10 +126,11 @@ _RUN_BATCH = FastCall(run_batch)  # (the dispatcher's type resolution costs more
 MIN_CHUNK = 4  # copies per hand-out where there are enough (a hand-out costs some 5-30 us)
 
 
-def _share(pool, threads: int, tasks) -> None:
+def _share(pool, threads: int, tasks, call: FastCall = _RUN_BATCH) -> None:
     """Step the copies of ``tasks`` ((rows, kernel arguments) per batch) on ``threads`` threads
     (this one and ``threads - 1`` of ``pool``), each taking the next chunk of copies until none is
-    left; the kernel releases the GIL while it runs."""
+    left; the kernel releases the GIL while it runs. ``call``: :func:`run_batch` or a compiled
+    function called as it is, with arguments after the kernel's (a whole control step)."""
     n_rows = sum(rows.size for rows, _ in tasks)
     chunks = []
     for rows, args in tasks:
@@ -149,11 +150,11 @@ def _share(pool, threads: int, tasks) -> None:
     entries = {}
     for rows, args in tasks:
         if id(args) not in entries:
-            entry = _RUN_BATCH.bound(args)
+            entry = call.bound(args)
             if entry is None:  # (not called with these arguments yet: the first call resolves them)
-                _RUN_BATCH(rows[:0], *args)
-                entry = _RUN_BATCH.bound(args)
-            entries[id(args)] = entry if entry is not None else _RUN_BATCH
+                call(rows[:0], *args)
+                entry = call.bound(args)
+            entries[id(args)] = entry if entry is not None else call
     parts = iter([(r, a, entries[id(a)]) for r, a in chunks])
     lock = threading.Lock()
 
@@ -245,15 +246,18 @@ class ModalBatch:
         c.f_const[b] = st._pan.f_const
         c.y_ref[b] = st._col.y_ref
 
-    def run(self, rows) -> Outputs:
+    def run(self, rows, call: FastCall = _RUN_BATCH, extra: tuple = ()) -> Outputs:
         """One call: the copies ``rows`` (slot indices) advance ``n_sub`` solver steps under
         ``self.f_extra`` (slots, n_sub, pantograph DOFs: fill it before). Failures are reported
-        in the outputs (``code``, ``err_step``), not raised: the other copies go on."""
+        in the outputs (``code``, ``err_step``), not raised: the other copies go on. ``call`` and
+        ``extra``: another compiled function that calls :func:`run_batch` with the same first
+        arguments, and its arguments after them (``pcenv.envs.fused_step``)."""
         rows = np.ascontiguousarray(rows, dtype=np.int64)
+        args = self._args() + tuple(extra)
         if self._pool is None or self.threads == 1 or rows.size < 2:
-            _RUN_BATCH(rows, *self._args())
+            call(rows, *args)
         else:
-            _share(self._pool, self.threads, [(rows, self._args())])
+            _share(self._pool, self.threads, [(rows, args)], call)
         self._finish(rows)
         return self.out
 
@@ -317,12 +321,13 @@ class GroupedBatch:
     def batch_of(self, b: int) -> ModalBatch:
         return self.batches[self.group[b]]
 
-    def run(self, rows: np.ndarray) -> Outputs:
-        """Step the copies ``rows`` (each in its group's batch)."""
+    def run(self, rows: np.ndarray, call: FastCall = _RUN_BATCH, extra: tuple = ()) -> Outputs:
+        """Step the copies ``rows`` (each in its group's batch); ``call``, ``extra``: as ModalBatch.run."""
         rows = np.ascontiguousarray(rows, dtype=np.int64)
+        extra = tuple(extra)
         if len(self.batches) == 1:
             batch = next(iter(self.batches.values()))
-            batch.run(rows)
+            batch.run(rows, call, extra)
             self.step[rows] = batch.copies.step[rows]
             return self.out
         tasks = []
@@ -332,9 +337,9 @@ class GroupedBatch:
                 tasks.append((batch, mine))
         if self._pool is None or sum(m.size for _, m in tasks) < 2:
             for batch, mine in tasks:
-                _RUN_BATCH(mine, *batch._args())
+                call(mine, *batch._args(), *extra)
         else:  # every group's copies in one hand-out: one meeting of the threads per step
-            _share(self._pool, self.threads, [(mine, batch._args()) for batch, mine in tasks])
+            _share(self._pool, self.threads, [(mine, batch._args() + extra) for batch, mine in tasks], call)
         for batch, mine in tasks:
             batch._finish(mine)
             self.step[mine] = batch.copies.step[mine]
