@@ -294,6 +294,24 @@ def cmd_reproduce(args) -> int:
     return 1 if outcome.failures else 0
 
 
+def cmd_sweep(args) -> int:
+    """Every combination of a grid over a scenario, into one results table and plots."""
+    from pcenv.sweep import SweepInterrupted, sweep
+
+    try:  # (the folder is made once the grid and every case are checked)
+        o = sweep(args.scenario, args.grid, args.out, overrides=args.set, repeats=args.repeats, backend=args.backend,
+                  jobs=args.jobs, progress=not args.quiet, log=None if args.quiet else print)
+    except SweepInterrupted as exc:
+        print(f"pcenv sweep: {exc}", file=sys.stderr)
+        return 130
+    print(f"wrote {o.out / 'results.csv'} and results.parquet ({o.n_cases} cases, {o.n_skipped} stored already, "
+          f"{o.n_run} run, {len(o.failures)} failed; {o.wall_s:.0f} s wall)"
+          + (f"; plots in {o.out / 'plots'}" if o.plots else ""))
+    for cid, msg in o.failures:
+        print(f"pcenv sweep: case {cid} failed: {msg}", file=sys.stderr)
+    return 1 if o.failures else 0
+
+
 def cmd_train(args) -> int:
     """Train PPO, SAC or TD3 from agents/hyperparams (torch and stable-baselines3 load here only)."""
     import shlex
@@ -394,6 +412,21 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--format", choices=["npz", "csv"], default="npz", help="time-series format of the case files")
     sp.add_argument("--quiet", action="store_true", help="no progress bar or log")
     sp.set_defaults(func=cmd_reproduce)
+
+    sp = sub.add_parser("sweep", help="every combination of a grid over a scenario: one results table (CSV, "
+                        "Parquet) and plots")
+    sp.add_argument("scenario", help="bundled scenario name or YAML path")
+    sp.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...|KEY=START:STOP:STEP",
+                    help="one axis: a scenario key and its values, or a range with its stop included "
+                         "(repeatable; the product of the axes is run)")
+    add_set(sp)
+    sp.add_argument("--repeats", type=int, default=1,
+                    help="runs per combination, the random irregularities' seeds plus 0, 1, ... (default 1)")
+    sp.add_argument("--backend", default="local", help="local: worker processes on this machine (default)")
+    sp.add_argument("--jobs", type=int, default=None, help="worker processes (default min(2, cores))")
+    sp.add_argument("--out", default="runs/sweep", help="output folder (default runs/sweep); a re-run resumes it")
+    sp.add_argument("--quiet", action="store_true", help="no progress bar or log")
+    sp.set_defaults(func=cmd_sweep)
 
     sp = sub.add_parser("train", help="train PPO, SAC or TD3 on an environment (agents/hyperparams, docs/agents.md)")
     sp.add_argument("--algo", choices=["ppo", "sac", "td3"], help="algorithm (required unless --resume)")

@@ -42,6 +42,9 @@ def test_simulate_writes_stable_files(tmp_path, capsys):
     (["simulate", "en50318", "--set", "catenary.contact_wire.tenson_N=1"], "tenson_N"),
     (["simulate", "missing.yaml"], "no such file"),
     (["elasticity", "nowhere"], "unknown catenary"),
+    (["sweep", "en50318", "--grid", "speed_kmh=300:250:50"], "range is empty"),
+    (["sweep", "en50318", "--grid", "pantograph.stifness=1,2"], "stifness"),
+    (["sweep", "en50318", "--grid", "speed_kmh=250", "--backend", "slurm"], "--backend"),
 ])
 def test_bad_input_is_one_line_and_exit_2(argv, needle):
     proc = subprocess.run([sys.executable, "-m", "pcenv.cli", *argv], capture_output=True, text=True)

@@ -26,7 +26,7 @@ LAYERS = [
     {"solver"},
     {"simulation"},
     {"validation", "reproduce", "envs"},
-    {"benchmark", "controllers"},
+    {"benchmark", "controllers", "sweep"},
     {"evaluation"},
     {"cli"},
     {"__main__", "__init__"},

@@ -87,7 +87,7 @@ def _restore(saved: dict):
 
 
 def run_cases(out: Path, p: Plan, jobs: int, fmt: str = "npz", progress: bool = True,
-              log: Callable[[str], None] | None = None) -> list[tuple[str, str]]:
+              log: Callable[[str], None] | None = None, desc: str = "reproduce") -> list[tuple[str, str]]:
     """Run the plan's groups with ``jobs`` processes; returns the failures as (case, message)."""
     out = Path(out)
     for c, src in p.copies:
@@ -99,7 +99,7 @@ def run_cases(out: Path, p: Plan, jobs: int, fmt: str = "npz", progress: bool = 
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=total, desc=f"reproduce: {len(p.groups)} runs", unit="step", mininterval=1.0,
+        bar = tqdm(total=total, desc=f"{desc}: {len(p.groups)} runs", unit="step", mininterval=1.0,
                    file=sys.stderr)
     failures: list[tuple[str, str]] = []
 
