@@ -300,7 +300,7 @@ def cmd_sweep(args) -> int:
 
     try:  # (the folder is made once the grid and every case are checked)
         o = sweep(args.scenario, args.grid, args.out, overrides=args.set, repeats=args.repeats, backend=args.backend,
-                  jobs=args.jobs, progress=not args.quiet, log=None if args.quiet else print)
+                  jobs=args.jobs, progress=not args.quiet, log=None if args.quiet else print, address=args.address)
     except SweepInterrupted as exc:
         print(f"pcenv sweep: {exc}", file=sys.stderr)
         return 130
@@ -422,7 +422,10 @@ def build_parser() -> argparse.ArgumentParser:
     add_set(sp)
     sp.add_argument("--repeats", type=int, default=1,
                     help="runs per combination, the random irregularities' seeds plus 0, 1, ... (default 1)")
-    sp.add_argument("--backend", default="local", help="local: worker processes on this machine (default)")
+    sp.add_argument("--backend", default="local",
+                    help="local: worker processes on this machine (default); ray: Ray tasks (pip install 'pcenv[ray]')")
+    sp.add_argument("--address", default=None,
+                    help="with --backend ray: the Ray cluster to join (default: start a local Ray of --jobs CPUs)")
     sp.add_argument("--jobs", type=int, default=None, help="worker processes (default min(2, cores))")
     sp.add_argument("--out", default="runs/sweep", help="output folder (default runs/sweep); a re-run resumes it")
     sp.add_argument("--quiet", action="store_true", help="no progress bar or log")

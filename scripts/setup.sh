@@ -9,4 +9,4 @@ fi
 .venv/bin/python -m pip install -q --upgrade pip
 # torch==2.13.0 is pinned first so the CPU build is taken and nothing pulls a CUDA build.
 .venv/bin/python -m pip install -q "torch==2.13.0"
-.venv/bin/python -m pip install -q -e ".[rl,dev]"
+.venv/bin/python -m pip install -q -e ".[rl,dev,ray]"

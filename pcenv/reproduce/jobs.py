@@ -198,8 +198,9 @@ def load_case(out: Path, case_id: str) -> CaseData:
 # --------------------------------------------------------------------------------------------
 
 
-def run_case(out: str, case, hash_: str, fmt: str = "npz", aliases: tuple = ()) -> dict[str, Any]:
-    """Simulate one case with its scenario's solver, store it (and its aliases); runs in a worker."""
+def simulate_case(case, hash_: str) -> tuple[dict, dict[str, np.ndarray]]:
+    """Simulate one case with its scenario's solver: its record (without the storage fields) and
+    its time series; writes nothing (a worker on another machine returns these to the driver)."""
     from pcenv.simulation import simulate
 
     t0 = time.perf_counter()
@@ -209,10 +210,22 @@ def run_case(out: str, case, hash_: str, fmt: str = "npz", aliases: tuple = ()) 
     meta["wall_s"] = time.perf_counter() - t0
     meta["solver"] = result.solver
     meta["written"] = time.strftime("%Y-%m-%dT%H:%M:%S")
-    write_case(Path(out), meta, result.columns(), fmt)
+    return meta, result.columns()
+
+
+def store_case(out: str | Path, case, hash_: str, meta: dict, columns: dict, fmt: str = "npz",
+               aliases: tuple = ()) -> dict[str, Any]:
+    """Write a simulated case (and its aliases: same config, other ids) into ``out``."""
+    write_case(Path(out), meta, columns, fmt)
     for alias in aliases:
         copy_case(Path(out), case.id, case_meta(alias, hash_))
     return {"case": case.id, "wall_s": meta["wall_s"], "aliases": [a.id for a in aliases]}
+
+
+def run_case(out: str, case, hash_: str, fmt: str = "npz", aliases: tuple = ()) -> dict[str, Any]:
+    """Simulate one case with its scenario's solver, store it (and its aliases); runs in a worker."""
+    meta, columns = simulate_case(case, hash_)
+    return store_case(out, case, hash_, meta, columns, fmt, aliases)
 
 
 def clean_stale_temp(out: Path, older_than_s: float = 3600.0) -> int:
@@ -231,4 +244,5 @@ def clean_stale_temp(out: Path, older_than_s: float = 3600.0) -> int:
 
 
 __all__ = ["CASE_FORMAT", "CaseData", "config_hash", "is_done", "load_case", "read_record", "run_case",
+           "simulate_case", "store_case",
            "write_case", "copy_case", "case_meta", "clean_stale_temp"]

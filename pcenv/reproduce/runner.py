@@ -20,7 +20,7 @@ from pcenv.reproduce import jobs as J
 from pcenv.reproduce.studies import Case, available_studies, expand_all, load_study
 
 QUICK_SET = ("catenary.mesh.element_length_m=1.0", "solver.dt_s=0.001")
-_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
 
 
 def describe_settings(cases: list[Case]) -> str:
@@ -72,8 +72,8 @@ def plan(out: Path, cases: list[Case]) -> Plan:
 
 def _with_single_threads():
     """Worker processes each take one core: keep BLAS/numba from starting threads of their own."""
-    saved = {k: os.environ.get(k) for k in _THREAD_VARS}
-    for k in _THREAD_VARS:
+    saved = {k: os.environ.get(k) for k in THREAD_VARS}
+    for k in THREAD_VARS:
         os.environ.setdefault(k, "1")
     return saved
 
@@ -86,12 +86,17 @@ def _restore(saved: dict):
             os.environ[k] = v
 
 
+def store_copies(out: Path, p: Plan) -> None:
+    """The plan's cases whose config is stored under another id: copied, not run."""
+    for c, src in p.copies:
+        J.copy_case(Path(out), src, J.case_meta(c, p.hashes[c.id]))
+
+
 def run_cases(out: Path, p: Plan, jobs: int, fmt: str = "npz", progress: bool = True,
               log: Callable[[str], None] | None = None, desc: str = "reproduce") -> list[tuple[str, str]]:
     """Run the plan's groups with ``jobs`` processes; returns the failures as (case, message)."""
     out = Path(out)
-    for c, src in p.copies:
-        J.copy_case(out, src, J.case_meta(c, p.hashes[c.id]))
+    store_copies(out, p)
     if not p.groups:
         return []
     bar = None

@@ -5,6 +5,10 @@ so any changed parameter gives a new key and a stale entry is never reused. Entr
 ``.npz`` files written atomically; a damaged or unreadable entry is rebuilt. The folder is
 ``$PCENV_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/pcenv`` or ``~/.cache/pcenv``. It is kept under
 ``$PCENV_CACHE_MAX_GB`` (default 5 GB): after each new entry the least recently used ones go.
+
+Processes that miss the same entry at once (the workers of a sweep, all on one catenary) build it
+once: the first takes a lock file beside the entry (``flock``; where there is none, each builds),
+the others wait on it and then read what it wrote.
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ from __future__ import annotations
 import io
 import os
 import zipfile
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Callable
 
@@ -29,27 +34,67 @@ def cache_dir() -> Path:
     return Path(base) / "pcenv"
 
 
+def _load(path: Path) -> dict | None:
+    """The arrays of a cache entry, or None where it is missing or damaged (then rebuilt)."""
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError):
+        return None
+    try:
+        os.utime(path)  # most recently used: the last to be pruned
+    except OSError:
+        pass
+    return arrays
+
+
+@contextmanager
+def builder_lock(path: Path):
+    """Hold the lock of the entry ``path`` (an exclusive ``flock`` on ``.<name>.lock`` beside it)
+    while building it; no lock where the folder cannot be written or the system has no flock."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fh = open(path.parent / f".{path.name}.lock", "a+")
+    except OSError:
+        yield
+        return
+    try:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
+        yield
+    finally:
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
+        finally:
+            fh.close()
+
+
 def cached_arrays(kind: str, key: str, build: Callable[[], dict], enabled: bool = True,
                   describe: str | None = None) -> tuple[dict, bool]:
     """Arrays for ``key`` from the cache, or ``build()`` them and store them. Returns (arrays, hit).
-    ``describe``: what a build does, reported as a notice (with the cache folder) before it starts."""
+    ``describe``: what a build does, reported as a notice (with the cache folder) before it starts.
+    A process that finds another building the entry waits for it and reads its result (a hit)."""
     path = cache_dir() / kind / f"{key}.npz"
-    if enabled and path.is_file():
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                arrays = {k: z[k] for k in z.files}
-            try:
-                os.utime(path)  # most recently used: the last to be pruned
-            except OSError:
-                pass
+    if not enabled:
+        if describe:
+            notice(f"{describe} (the cache is off: solver.cache=false)")
+        return build(), False
+    arrays = _load(path)
+    if arrays is not None:
+        return arrays, True
+    with builder_lock(path):
+        arrays = _load(path)  # (built by another process while this one waited)
+        if arrays is not None:
             return arrays, True
-        except (OSError, ValueError, zipfile.BadZipFile, EOFError):
-            pass  # damaged entry: rebuild it below
-    if describe:
-        notice(f"{describe} (once: the result is cached in {path.parent})" if enabled
-               else f"{describe} (the cache is off: solver.cache=false)")
-    arrays = build()
-    if enabled:
+        if describe:
+            notice(f"{describe} (once: the result is cached in {path.parent})")
+        arrays = build()
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             buf = io.BytesIO()

@@ -8,7 +8,8 @@ reproduce`` stores them (:mod:`pcenv.reproduce.jobs`: one record per case, keyed
 scenario's hash; the same planner and worker pool, :mod:`pcenv.reproduce.runner`): a re-run with
 the same ``--out`` skips the finished cases, a case whose solver fails is recorded with its error
 in the table (and run again next time), and an interrupt leaves the table of the finished cases.
-Backend ``local`` is a pool of worker processes, one core each.
+Backend ``local`` is a pool of worker processes, one core each; ``ray`` runs each case as a Ray
+task (:mod:`pcenv.sweep.ray_backend`: a local Ray of ``jobs`` CPUs, or the cluster at ``address``).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from pcenv.reproduce.runner import default_jobs, plan, run_cases
 from pcenv.reproduce.studies import Case
 from pcenv.sweep.grid import Axis, combinations, parse_grid
 
-BACKENDS = ("local",)
+BACKENDS = ("local", "ray")
 TABLE_CSV = "results.csv"
 TABLE_PARQUET = "results.parquet"
 FAILED_DIR = "failed"
@@ -108,7 +109,7 @@ class SweepOutcome:
 
 def sweep(scenario: str, grid: Iterable[str], out: str | Path = "runs/sweep", overrides: Iterable[str] = (),
           repeats: int = 1, backend: str = "local", jobs: int | None = None, progress: bool = True,
-          log: Callable[[str], None] | None = None, plots: bool = True) -> SweepOutcome:
+          log: Callable[[str], None] | None = None, plots: bool = True, address: str | None = None) -> SweepOutcome:
     """Run (or resume) the sweep into ``out``; write ``results.csv``, ``results.parquet`` and
     ``plots/`` (also after an interrupt, with the cases finished by then)."""
     from pcenv.sweep.table import plot_table, results_table, write_table
@@ -116,6 +117,12 @@ def sweep(scenario: str, grid: Iterable[str], out: str | Path = "runs/sweep", ov
     t0 = time.perf_counter()
     if backend not in BACKENDS:
         raise ConfigError("--backend", backend, f"must be one of {list(BACKENDS)}")
+    if address is not None and backend != "ray":
+        raise ConfigError("--address", address, "is the Ray cluster to join: give it with --backend ray")
+    if backend == "ray":
+        from pcenv.sweep.ray_backend import _import_ray
+
+        _import_ray()  # (says how to install Ray before anything is checked or run)
     jobs = default_jobs() if jobs is None else jobs
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ConfigError("--jobs", jobs, "must be an integer >= 1")
@@ -127,12 +134,19 @@ def sweep(scenario: str, grid: Iterable[str], out: str | Path = "runs/sweep", ov
     p = plan(out, [c.case for c in cases])
     n_run = sum(1 + len(a) for _, a in p.groups)
     if log:
+        where = f"{jobs} process(es)" if backend == "local" else (f"Ray at {address}" if address else
+                                                                  f"a local Ray of {jobs} CPUs")
         log(f"{len(cases)} cases: {len(p.done)} stored, {len(p.copies)} copied, {n_run} to run "
-            f"in {len(p.groups)} runs on {jobs} process(es)")
+            f"in {len(p.groups)} runs on {where}")
     failures: list[tuple[str, str]] = []
     interrupted = False
     try:
-        failures = run_cases(out, p, jobs, "npz", progress, log, desc="sweep")
+        if backend == "ray":
+            from pcenv.sweep.ray_backend import run_cases_ray
+
+            failures = run_cases_ray(out, p, jobs, address, progress, log)
+        else:
+            failures = run_cases(out, p, jobs, "npz", progress, log, desc="sweep")
     except KeyboardInterrupt:
         interrupted = True
     _store_failures(out, failures, p.hashes)

@@ -112,3 +112,25 @@ def test_an_interrupt_leaves_the_table_of_the_finished_cases(tmp_path, monkeypat
         sweep("en50318", ["speed_kmh=250,300"], tmp_path, SHORT, jobs=1, progress=False)
     table = pd.read_csv(tmp_path / "results.csv")
     assert list(table["speed_kmh"]) == [250.0] and info.value.outcome.n_cases == 2
+
+
+def test_the_ray_backend_gives_the_local_backends_table(tmp_path):
+    """A local Ray of 2 CPUs: each case a task, stored by the driver; the same table (wall time aside)."""
+    pytest.importorskip("ray")
+    local = sweep("en50318", GRID, tmp_path / "local", SHORT, jobs=2, progress=False, plots=False)
+    on_ray = sweep("en50318", GRID, tmp_path / "ray", SHORT, backend="ray", jobs=2, progress=False, plots=False)
+    assert on_ray.n_run == 4 and not on_ray.failures
+    pd.testing.assert_frame_equal(_numbers(on_ray.table), _numbers(local.table))
+    again = sweep("en50318", GRID, tmp_path / "ray", SHORT, backend="ray", jobs=2, progress=False, plots=False)
+    assert again.n_skipped == 4 and again.n_run == 0  # resumed without starting Ray
+
+
+def test_without_ray_the_backend_says_how_to_install_it(tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "ray", None)  # (import ray then raises ImportError)
+    with pytest.raises(ConfigError, match=r"pip install 'pcenv\[ray\]'"):
+        sweep("en50318", GRID, tmp_path / "x", SHORT, backend="ray", progress=False)
+    assert not (tmp_path / "x").exists()
+    with pytest.raises(ConfigError, match="--address"):
+        sweep("en50318", GRID, tmp_path / "x", SHORT, address="ray://head:10001", progress=False)
