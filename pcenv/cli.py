@@ -321,6 +321,18 @@ def cmd_train(args) -> int:
     except ImportError as exc:
         raise PcenvError(f"pcenv train needs the rl extra (pip install -e '.[rl]'): {exc}") from None
     command = shlex.join(["pcenv", *sys.argv[1:]]) if Path(sys.argv[0]).name in ("pcenv", "cli.py") else None
+    if args.seeds is not None:
+        if args.resume is not None:
+            raise ConfigError("--seeds", args.seeds, "cannot be combined with --resume (resume each seed's run folder)")
+        from agents.seeds import train_seeds
+
+        r = train_seeds(args.algo, args.env, args.seeds, overrides=args.set, out_dir=args.out,
+                        n_timesteps=args.n_timesteps, backend=args.backend, jobs=args.jobs, address=args.address,
+                        hyperparams_file=args.hyperparams, quiet=args.quiet, command=command)
+        print(f"wrote {len(r.runs)} runs, {r.out / 'evaluation.json'} and evaluation.md ({r.wall_s:.0f} s wall)")
+        return 0
+    if args.backend != "local" or args.address is not None:
+        raise ConfigError("--backend", args.backend, "applies to several seeds: give --seeds 0,1,2")
     train(args.algo, args.env, seed=args.seed, overrides=args.set, out_dir=args.out, resume=args.resume,
           n_timesteps=args.n_timesteps, quiet=args.quiet, hyperparams_file=args.hyperparams, command=command)
     return 0
@@ -435,6 +447,13 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--algo", choices=["ppo", "sac", "td3"], help="algorithm (required unless --resume)")
     sp.add_argument("--env", help="Gymnasium id, e.g. pcenv/Pantograph-v0 (required unless --resume)")
     sp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    sp.add_argument("--seeds", default=None, metavar="0,1,2",
+                    help="one run per seed (OUT/seed<N>), then their evaluation table (OUT/evaluation.json, .md)")
+    sp.add_argument("--backend", default="local",
+                    help="with --seeds: local (one after another, default) or ray (Ray Tune trials side by side)")
+    sp.add_argument("--address", default=None, help="with --backend ray: the Ray cluster to join")
+    sp.add_argument("--jobs", type=int, default=None,
+                    help="with --backend ray: CPUs of the local Ray (default one per seed)")
     sp.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override a hyperparameter by dotted key, e.g. --set env_kwargs.speed_kmh=300 (repeatable)")
     sp.add_argument("--out", help="run folder (default runs/train/<algo>-<env>-seed<N>-<timestamp>)")
