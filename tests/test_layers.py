@@ -27,7 +27,7 @@ LAYERS = [
     {"simulation"},
     {"validation", "reproduce", "envs"},
     {"benchmark", "controllers", "sweep"},
-    {"evaluation"},
+    {"evaluation", "rllib"},
     {"cli"},
     {"__main__", "__init__"},
 ]
