@@ -6,9 +6,11 @@ control steps with zero actions, then timed over 100 more (``env`` rate: copy-st
 times the vector steps); then reset and stepped the same 20 steps again, and the same batch's kernel
 alone is called 100 times with the same (zero) forces (``kernel`` rate). Three such rounds
 alternate and the best of each is kept. Every N is timed over the same part of the episode. ``env / kernel`` is the share of a step the physics takes (1: the Python and numpy
-around it cost nothing), from timings seconds apart; ``kernel share`` measures the same share inside
-the environment's own steps (the kernel call timed within each step; the median over the rounds),
-which a machine whose speed drifts between the two timings does not move. Memory per copy: the
+around it cost nothing), from timings seconds apart; ``kernel share`` measures the share of the
+compiled call inside the environment's own steps (timed within each step; the median over the
+rounds), which a machine whose speed drifts between the two timings does not move. Since session 19
+that call is the fused step (:mod:`pcenv.envs.fused_step`: actuator, kernel and the compiled end of
+the step together), so the share is the compiled call's, the kernel's alone no longer. Memory per copy: the
 batch's arrays and the episode records.
 
 The issue's two targets (one core, N = 64: env at least 0.9 x kernel; two cores at least 1.7 x one
@@ -44,11 +46,18 @@ def make_venv(env_id: str, n_copies: int, threads: int):
 def warm_up(venv, action: np.ndarray) -> None:
     """The start of every timed window: reset with seed 0, ``WARMUP_STEPS`` control steps of
     ``action`` (0), then the batch's extra forces zeroed (action 0: the actuator's force is 0) for
-    kernel-only calls."""
+    kernel-only calls, and the kernel's own entry point resolved."""
     venv.reset(seed=0)
     for _ in range(WARMUP_STEPS):
         venv.step(action)
-    venv.unwrapped._batch.f_extra[:] = 0.0
+    grouped = venv.unwrapped._batch
+    grouped.f_extra[:] = 0.0
+    # the kernel alone has its own entry point (the steps above ran the fused one): compiled or
+    # loaded from the disk cache here, not inside a timed call
+    from pcenv.solver.modal.batch import _RUN_BATCH
+
+    for batch in grouped.batches.values():
+        _RUN_BATCH(np.zeros(0, dtype=np.int64), *batch._args())
 
 
 def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False, rounds: int = 3) -> dict:
@@ -62,10 +71,10 @@ def measure_batch(env_id: str, n_copies: int, threads: int, quick: bool = False,
     run = batch.run
     inside = [0.0]
 
-    def timed_run(r):  # the kernel's own time inside the environment's steps
+    def timed_run(*args, **kwargs):  # the compiled call's time inside the environment's steps
         t = time.perf_counter()
         try:
-            return run(r)
+            return run(*args, **kwargs)
         finally:
             inside[0] += time.perf_counter() - t
 
