@@ -321,6 +321,16 @@ def cmd_train(args) -> int:
     except ImportError as exc:
         raise PcenvError(f"pcenv train needs the rl extra (pip install -e '.[rl]'): {exc}") from None
     command = shlex.join(["pcenv", *sys.argv[1:]]) if Path(sys.argv[0]).name in ("pcenv", "cli.py") else None
+    if args.algo == "rllib-ppo":
+        if args.seeds is not None or args.resume is not None:
+            raise ConfigError("--algo", "rllib-ppo", "takes one --seed (no --seeds, no --resume)")
+        from agents.rllib import train_rllib
+
+        run = train_rllib(args.env, seed=args.seed, overrides=args.set, out_dir=args.out,
+                          n_timesteps=args.n_timesteps, quiet=args.quiet, command=command)
+        print(f"wrote {run} (checkpoint/, pcenv_rllib.json, progress.csv); score it with pcenv evaluate "
+              f"--controller {run}")
+        return 0
     if args.seeds is not None:
         if args.resume is not None:
             raise ConfigError("--seeds", args.seeds, "cannot be combined with --resume (resume each seed's run folder)")
@@ -444,7 +454,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.set_defaults(func=cmd_sweep)
 
     sp = sub.add_parser("train", help="train PPO, SAC or TD3 on an environment (agents/hyperparams, docs/agents.md)")
-    sp.add_argument("--algo", choices=["ppo", "sac", "td3"], help="algorithm (required unless --resume)")
+    sp.add_argument("--algo", choices=["ppo", "sac", "td3", "rllib-ppo"],
+                    help="algorithm (required unless --resume); rllib-ppo: Ray RLlib's PPO (agents/rllib.py)")
     sp.add_argument("--env", help="Gymnasium id, e.g. pcenv/Pantograph-v0 (required unless --resume)")
     sp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     sp.add_argument("--seeds", default=None, metavar="0,1,2",

@@ -3,9 +3,9 @@ with Ray Tune's environment registry, so that an RLlib config names it (``.envir
 PantographLite-v0", env_config={...})``); ``env_config`` holds the environment's arguments, checked
 by name as ``pcenv evaluate`` checks them. Ray is imported here only (``pip install 'pcenv[ray]'``).
 
-Not built yet (issue 18): the RLlib PPO configuration file, its training command and the scoring
-of RLlib checkpoints by ``pcenv evaluate``; RLlib itself pins Gymnasium 1.2.2 (Ray 2.61), which
-needs an environment of its own beside the main one.
+RLlib's PPO on them: ``pcenv train --algo rllib-ppo`` (:mod:`agents.rllib`, whose checkpoints
+``pcenv evaluate`` scores). RLlib pins Gymnasium 1.2.2, so it runs in an environment of its own
+(``scripts/test_oldest_gymnasium.sh``).
 """
 
 from __future__ import annotations

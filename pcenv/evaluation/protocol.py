@@ -83,7 +83,12 @@ def load_candidates(specs: list[str]) -> list[Candidate]:
 
     out = []
     for spec in specs:
-        if _is_policy(spec):
+        if Path(spec).is_dir() and (Path(spec) / "pcenv_rllib.json").is_file():  # an RLlib run folder
+            from agents.rllib import RLlibController  # Ray's RLlib: only for its checkpoints
+
+            pol = RLlibController(spec)
+            out.append(Candidate(spec, pol, pol.env_id, dict(pol.env_kwargs), Path(spec).resolve()))
+        elif _is_policy(spec):
             from agents.policy import load_policy  # SB3 and torch: only for learned policies
 
             pol = load_policy(spec)
@@ -91,8 +96,8 @@ def load_candidates(specs: list[str]) -> list[Candidate]:
         elif spec in CONTROLLERS:
             out.append(Candidate(spec, None))
         else:
-            raise ValueError(f"--controller {spec!r}: unknown; allowed are {sorted(CONTROLLERS)} or a policy "
-                             "file (.zip)")
+            raise ValueError(f"--controller {spec!r}: unknown; allowed are {sorted(CONTROLLERS)}, a policy "
+                             "file (.zip) or an RLlib run folder (pcenv train --algo rllib-ppo)")
     return out
 
 

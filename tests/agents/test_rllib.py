@@ -1,0 +1,45 @@
+"""RLlib PPO (``pcenv train --algo rllib-ppo``) on PantographLite-v0: one short training, its
+checkpoint scored by ``pcenv evaluate`` beside passive, the same numbers twice. Runs where Ray's
+RLlib is installed (scripts/test_oldest_gymnasium.sh's environment: RLlib pins Gymnasium 1.2.2)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from pcenv.errors import ConfigError
+
+QUICK = ["env_kwargs={start_m: 40.0, section_m: [50.0, 60.0], control_dt_s: 0.005}",
+         "training={train_batch_size_per_learner: 128, minibatch_size: 64, num_epochs: 1}"]
+
+
+def test_hyperparams_are_checked_by_key():
+    from agents.rllib import load_hyperparams
+
+    hp = load_hyperparams("pcenv/PantographLite-v0", QUICK)
+    assert hp["training"]["train_batch_size_per_learner"] == 128 and hp["env_runners"] == {"num_env_runners": 0}
+    with pytest.raises(ConfigError, match="unknown key"):
+        load_hyperparams("pcenv/PantographLite-v0", ["learning_rate=1e-3"])
+    with pytest.raises(ConfigError, match="no entry"):
+        load_hyperparams("pcenv/Nope-v0")
+
+
+def test_a_short_training_writes_a_checkpoint_that_evaluate_scores(tmp_path):
+    pytest.importorskip("ray.rllib")
+    from agents.rllib import RLlibController, train_rllib
+    from pcenv.evaluation import evaluate
+
+    run = train_rllib("pcenv/PantographLite-v0", seed=0, overrides=QUICK, out_dir=tmp_path / "run", n_timesteps=128,
+                      quiet=True, num_cpus=1)
+    meta = json.loads((run / "pcenv_rllib.json").read_text())
+    assert meta["env_steps"] >= 128 and meta["iterations"] >= 1 and (run / "checkpoint").is_dir()
+    pol = RLlibController(run)
+    a, _ = pol.predict(np.zeros(pol.module.observation_space.shape, dtype=np.float32))
+    assert a.shape == (1,) and np.all(np.abs(a) <= 1.0)
+    kw = dict(speeds_kmh=[300.0], episodes=1, progress=False)
+    one = evaluate(None, [str(run)], **kw)
+    two = evaluate(None, [str(run)], **kw)
+    names = [r["controller"] for r in one["results"]]
+    assert names == ["passive", str(run)]
+    assert one["results"] == two["results"]  # deterministic
+    assert one["env_kwargs"]["section_m"] == [50.0, 60.0]  # the run's environment arguments
