@@ -134,3 +134,12 @@ def test_without_ray_the_backend_says_how_to_install_it(tmp_path, monkeypatch):
     assert not (tmp_path / "x").exists()
     with pytest.raises(ConfigError, match="--address"):
         sweep("en50318", GRID, tmp_path / "x", SHORT, address="ray://head:10001", progress=False)
+
+
+def test_repeats_vary_the_random_irregularitys_seed():
+    rough = SHORT + ["irregularity={random_profile: {seed: 7, wavelength_m: [1.0, 10.0], rms_m: 0.001, length_m: 200.0}}"]
+    cases = build_cases("en50318", parse_grid(["speed_kmh=250,300"]), rough, repeats=3)
+    assert [(c.values["speed_kmh"], c.repeat) for c in cases] == [("250", 0), ("250", 1), ("250", 2), ("300", 0),
+                                                                   ("300", 1), ("300", 2)]
+    assert [c.case.scenario.irregularity.random_profile.seed for c in cases] == [7, 8, 9, 7, 8, 9]
+    assert len({c.case.id for c in cases}) == 6 and cases[1].case.id.endswith("__rep1")
