@@ -28,11 +28,9 @@ from pcenv.reproduce import jobs as J
 from pcenv.reproduce.runner import default_jobs, plan, run_cases
 from pcenv.reproduce.studies import Case
 from pcenv.sweep.grid import Axis, combinations, parse_grid
+from pcenv.sweep.table import FAILED_DIR, TABLE_CSV, plot_table, results_table, write_table
 
 BACKENDS = ("local", "ray")
-TABLE_CSV = "results.csv"
-TABLE_PARQUET = "results.parquet"
-FAILED_DIR = "failed"
 
 
 @dataclass(frozen=True)
@@ -112,8 +110,6 @@ def sweep(scenario: str, grid: Iterable[str], out: str | Path = "runs/sweep", ov
           log: Callable[[str], None] | None = None, plots: bool = True, address: str | None = None) -> SweepOutcome:
     """Run (or resume) the sweep into ``out``; write ``results.csv``, ``results.parquet`` and
     ``plots/`` (also after an interrupt, with the cases finished by then)."""
-    from pcenv.sweep.table import plot_table, results_table, write_table
-
     t0 = time.perf_counter()
     if backend not in BACKENDS:
         raise ConfigError("--backend", backend, f"must be one of {list(BACKENDS)}")

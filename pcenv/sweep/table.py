@@ -13,6 +13,9 @@ import numpy as np
 from pcenv.io import atomic_write_bytes, atomic_write_text
 from pcenv.reproduce import jobs as J
 
+TABLE_CSV = "results.csv"
+TABLE_PARQUET = "results.parquet"
+FAILED_DIR = "failed"  # one record per failed case: its error and config hash
 STATS = ("mean_N", "std_N", "stat_max_N", "stat_min_N", "max_N", "min_N", "loss_pct")  # (ForceStats.to_dict)
 PLOTTED = ("mean_N", "std_N", "stat_min_N", "max_N", "loss_pct")
 
@@ -52,7 +55,7 @@ def results_table(out: Path, cases, keys, hashes: dict):
             rows.append(_row(sc, keys, J.read_record(out, cid), None))
             continue
         try:
-            failed = json.loads((Path(out) / "failed" / f"{cid}.json").read_text(encoding="utf-8"))
+            failed = json.loads((Path(out) / FAILED_DIR / f"{cid}.json").read_text(encoding="utf-8"))
         except (OSError, ValueError):
             continue  # not run (yet): an interrupted sweep
         if failed.get("hash") == hashes[cid]:
@@ -62,8 +65,6 @@ def results_table(out: Path, cases, keys, hashes: dict):
 
 def write_table(out: Path, table) -> list[Path]:
     """``results.csv`` and ``results.parquet``, each written atomically."""
-    from pcenv.sweep.run import TABLE_CSV, TABLE_PARQUET
-
     out = Path(out)
     csv = atomic_write_text(out / TABLE_CSV, table.to_csv(index=False, float_format="%.9g"))
     buf = io.BytesIO()
