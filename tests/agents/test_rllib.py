@@ -43,3 +43,24 @@ def test_a_short_training_writes_a_checkpoint_that_evaluate_scores(tmp_path):
     assert names == ["passive", str(run)]
     assert one["results"] == two["results"]  # deterministic
     assert one["env_kwargs"]["section_m"] == [50.0, 60.0]  # the run's environment arguments
+
+
+def test_an_rllib_run_and_an_sb3_policy_in_one_evaluation(tmp_path):
+    """Both kinds of learned policy on the same episodes of one ``pcenv evaluate`` call (the RLlib
+    environment has stable-baselines3 too)."""
+    pytest.importorskip("ray.rllib")
+    pytest.importorskip("stable_baselines3")
+    from agents.rllib import train_rllib
+    from agents.train import train
+    from pcenv.evaluation import evaluate
+
+    from .conftest import ENV_ID, PPO
+
+    run = train_rllib(ENV_ID, seed=0, overrides=QUICK, out_dir=tmp_path / "rllib", n_timesteps=128, quiet=True,
+                      num_cpus=1)
+    sb3 = train("ppo", ENV_ID, seed=0, overrides=PPO, out_dir=tmp_path / "sb3", n_timesteps=128, quiet=True)
+    res = evaluate(None, [str(run), str(sb3.final_model)], speeds_kmh=[300.0], episodes=1, progress=False)
+    names = [r["controller"] for r in res["results"]]
+    assert names == ["passive", str(run), str(sb3.final_model)]
+    stds = [r["std_N"] for r in res["results"]]
+    assert all(s > 0 for s in stds) and len(set(stds)) == 3  # three controllers, three different forces
