@@ -64,6 +64,7 @@ def train_rllib(env_id: str, seed: int = 0, overrides=(), out_dir=None, n_timest
     ray, PPOConfig = _import_rllib()
     from pcenv.envs.factory import make_env
     from pcenv.rllib import register
+    from pcenv.sweep.ray_backend import ray_session
 
     hp = load_hyperparams(env_id, overrides)
     if n_timesteps is not None:
@@ -74,11 +75,8 @@ def train_rllib(env_id: str, seed: int = 0, overrides=(), out_dir=None, n_timest
     out.mkdir(parents=True, exist_ok=True)
     log = (lambda msg: None) if quiet else (lambda msg: print(msg, flush=True))
     register()
-    started = not ray.is_initialized()
-    if started:
-        ray.init(num_cpus=num_cpus, include_dashboard=False, log_to_driver=False, logging_level="ERROR")
     t0 = time.perf_counter()
-    try:
+    with ray_session(num_cpus):
         cfg = PPOConfig().environment(env_id, env_config=hp["env_kwargs"]).debugging(seed=int(seed))
         try:
             cfg = cfg.training(**hp["training"]).env_runners(**hp["env_runners"])
@@ -95,16 +93,15 @@ def train_rllib(env_id: str, seed: int = 0, overrides=(), out_dir=None, n_timest
             log(f"iteration {len(rows)}: {steps} env steps, episode return {ret:.1f}")
         algo.save(str(out / "checkpoint"))
         algo.stop()
-    finally:
-        if started:
-            ray.shutdown()
     import pandas as pd
 
-    pd.DataFrame(rows).to_csv(out / "progress.csv", index=False)
+    from pcenv.io import atomic_write_text
+
+    atomic_write_text(out / "progress.csv", pd.DataFrame(rows).to_csv(index=False))
     meta = {"kind": "rllib-ppo", "env_id": env_id, "env_kwargs": hp["env_kwargs"], "seed": int(seed),
             "env_steps": steps, "iterations": len(rows), "hyperparams": hp, "command": command,
             "wall_s": time.perf_counter() - t0, "versions": {"ray": ray.__version__}}
-    (out / META).write_text(json.dumps(meta, indent=1, default=str))
+    atomic_write_text(out / META, json.dumps(meta, indent=1, default=str))  # (last: it marks a finished run)
     return out
 
 

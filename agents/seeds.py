@@ -91,43 +91,35 @@ def train_seeds(algo: str, env_id: str, seeds, overrides=(), out_dir=None, n_tim
     evaluation = None
     if evaluate:
         evaluation = _evaluate(out, runs, eval_speeds, eval_episodes, quiet)
-    (out / "seeds.json").write_text(json.dumps({"algo": algo, "env": env_id, "backend": backend, "runs": runs,
-                                                "command": command}, indent=1))
+    from pcenv.io import atomic_write_text
+
+    atomic_write_text(out / "seeds.json", json.dumps({"algo": algo, "env": env_id, "backend": backend, "runs": runs,
+                                                      "command": command}, indent=1))
     return SeedsResult(out, runs, evaluation, time.perf_counter() - t0)
 
 
 def _on_ray(base: dict, seeds: list[int], out: Path, jobs, address, cpus: int, log) -> list[dict]:
     try:
-        import ray
         from ray import tune
     except ImportError:
         raise ConfigError("--backend", "ray", "needs Ray Tune, an optional extra: pip install 'pcenv[ray]'") from None
-    started = False
-    if not ray.is_initialized():
-        kwargs = dict(include_dashboard=False, log_to_driver=False, logging_level="ERROR")
-        if address is None:
-            ray.init(num_cpus=jobs or len(seeds) * cpus, **kwargs)
-        else:
-            ray.init(address=address, **kwargs)
-        started = True
-    try:
+    from pcenv.sweep.ray_backend import ray_session
+
+    with ray_session(jobs or len(seeds) * cpus, address):
         log(f"{len(seeds)} seeds as Ray Tune trials ({cpus} CPU each)")
         tuner = tune.Tuner(tune.with_resources(_one_seed, {"cpu": cpus}),
                            param_space=dict(base, tune=True, seed=tune.grid_search(seeds)),
                            run_config=tune.RunConfig(storage_path=str(out / "tune"), name="seeds", verbose=0))
         grid = tuner.fit()
-        runs, errors = [], []
-        for res in grid:
-            if res.error is not None:
-                errors.append(str(res.error))
-            else:
-                runs.append({k: res.metrics[k] for k in ("seed", "final_model", "num_timesteps", "wall_s")})
-        if errors:
-            raise RuntimeError(f"{len(errors)} of {len(seeds)} trials failed; the first: {errors[0]}")
-        return runs
-    finally:
-        if started:
-            ray.shutdown()
+    runs, errors = [], []
+    for res in grid:
+        if res.error is not None:
+            errors.append(str(res.error))
+        else:
+            runs.append({k: res.metrics[k] for k in ("seed", "final_model", "num_timesteps", "wall_s")})
+    if errors:
+        raise RuntimeError(f"{len(errors)} of {len(seeds)} trials failed; the first: {errors[0]}")
+    return runs
 
 
 def _evaluate(out: Path, runs: list[dict], speeds, episodes, quiet: bool) -> dict:

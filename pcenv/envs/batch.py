@@ -42,11 +42,16 @@ class BatchActuator:
         each: (n_copies, n_sub, n). ``fx`` (n_copies, n_sub, pantograph DOFs) gets the forces on
         the DOFs ``idx[i, :n_idx[i]]`` of actuator i (directions ``w``), zeros first."""
         out = np.empty((command_N.shape[0], n_sub, self.n))
-        limited = self._max_step != math.inf
+        limited, dmax = self.rate_limit()
         self._head = actuate(np.ascontiguousarray(command_N, dtype=float), self.force_N, self._line, self._head,
-                             self._k, self._max_step if limited else 0.0, limited, float(self.params.max_force_N),
-                             n_sub, idx, w, n_idx, fx, out)
+                             self._k, dmax, limited, float(self.params.max_force_N), n_sub, idx, w, n_idx, fx, out)
         return out
+
+    def rate_limit(self) -> tuple[bool, float]:
+        """(whether the force's change per solver step is limited, the limit or 0): the compiled
+        actuator's arguments."""
+        limited = self._max_step != math.inf
+        return limited, float(self._max_step) if limited else 0.0
 
 
 def rowsum(x: np.ndarray) -> np.ndarray:

@@ -35,7 +35,7 @@ from pcenv.solver.modal.batch import run_batch
 
 
 @lru_cache(maxsize=None)
-def INFO_LAYOUT(n_p: int, nc: int) -> tuple:
+def info_layout(n_p: int, nc: int) -> tuple:
     """The step's ``info`` values in :attr:`StepBuffers.info`'s columns, in the order of the info:
     (key, first column, end column, per-copy shape). ``pantograph_force_N`` is not among them (the
     environment adds it up from ``contact_force_N`` as numpy does)."""
@@ -124,7 +124,7 @@ class StepBuffers(NamedTuple):
     obs: np.ndarray  # (B, obs size) float32 (out)
     mean_F: np.ndarray  # (B, n_p) mean pantograph force over the step (out)
     ok: np.ndarray  # (B,) bool: the copy completed its solver steps and its end of step (out)
-    info: np.ndarray  # (B, INFO_LAYOUT columns) the step's info values (out)
+    info: np.ndarray  # (B, info_layout columns) the step's info values (out)
     # scratch of the observation, one per copy (the call allocates nothing; the threads' chunks
     # are disjoint copies, so they share no scratch)
     acc: np.ndarray  # (B, 1, accelerometers)
@@ -137,7 +137,7 @@ class StepBuffers(NamedTuple):
 
 @njit(cache=True, _nrt=False)
 def _info_one(b, S, last):
-    """Copy b's info values into its row of ``S.info``, in INFO_LAYOUT's order."""
+    """Copy b's info values into its row of ``S.info``, in info_layout's order."""
     info = S.info
     n_p = S.x.shape[1]
     info[b, 0] = S.t_now[b]

@@ -37,7 +37,7 @@ from pcenv.config.loader import ArgumentError
 from pcenv.envs.batch import BatchActuator, BatchSensing, NoiseStreams, reward_terms_batch, total_reward_batch
 from pcenv.envs.batch_jit import SEQUENTIAL_MAX, clip_actions, mean_over_steps, observe, record, reward
 from pcenv.envs.episode import episode_metrics, positions_m
-from pcenv.envs.fused_step import INFO_LAYOUT, STEP_ROWS, StepBuffers
+from pcenv.envs.fused_step import STEP_ROWS, StepBuffers, info_layout
 from pcenv.envs.pantograph_env import DoublePantographEnv, PantographEnv, PantographLiteEnv, _short
 from pcenv.envs.reward import MARGIN_SHARE, REWARD_TERMS, SIGMA_SHARE, reward_terms
 from pcenv.solver.modal import ModalStepper
@@ -292,15 +292,15 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             if not self._started.all():
                 raise RuntimeError("call reset() before step() (every copy must have been reset)")
             self._all_started = True
+        resetting = None  # (the copies that reset this step instead of stepping: next-step autoreset)
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            resetting = self._done.copy() if self._done.any() else None
-        else:
-            resetting = np.zeros(B, dtype=bool)
             if self._done.any():
-                b = int(np.flatnonzero(self._done)[0])
-                raise RuntimeError(f"copy {b}'s episode is over; with autoreset_mode 'disabled' reset it first "
-                                   "(reset(options={'reset_mask': mask}))")
-        rows = self._every if resetting is None or not resetting.any() else np.flatnonzero(~resetting)
+                resetting = self._done.copy()
+        elif self._done.any():
+            b = int(np.flatnonzero(self._done)[0])
+            raise RuntimeError(f"copy {b}'s episode is over; with autoreset_mode 'disabled' reset it first "
+                               "(reset(options={'reset_mask': mask}))")
+        rows = self._every if resetting is None else np.flatnonzero(~resetting)
         a = self._check_actions(actions, rows)
         obs = np.zeros((B,) + self.single_observation_space.shape, dtype=np.float32)
         rewards = np.zeros(B)
@@ -388,14 +388,15 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         n_sub = env.n_substeps
         act, sense, lay, f = self._act, self._sense, self._sense.layout, self._filt
         n_acc = lay.acc_rows.shape[0]
+        limited, dmax = act.rate_limit()
         sensing, w = env.sensing, env.reward_weights
         use_sos = env.reward_cutoff_hz is not None
         n_sec = env._reward_sos.shape[0] if use_sos else 0
         self._bufs = StepBuffers(
             cmd=np.zeros((B, n_p)), a=np.zeros((B, n_p)), z=np.zeros((B, self._noise.n_noisy)),
             head=np.zeros(1, dtype=np.int64), force=act.force_N, line=act._line, k_act=float(act._k),
-            dmax=float(act._max_step) if act._max_step != np.inf else 0.0, limited=bool(act._max_step != np.inf),
-            fmax=float(env.actuator_params.max_force_N), idx=self._idx, w_dir=self._w, n_idx=self._n_idx,
+            dmax=dmax, limited=limited, fmax=float(env.actuator_params.max_force_N), idx=self._idx, w_dir=self._w,
+            n_idx=self._n_idx,
             f_act=np.zeros((B, n_sub, n_p)), n_rec=self._n_rec, flat=bool(self._flat), nc=int(env.n_collectors),
             rec_t=self._rec_t, rec_Fc=self._rec_Fc, rec_F=self._rec_F, rec_act=self._rec_act,
             lam=np.zeros((B, n_sub, self.n_coll)), F=np.zeros((B, n_sub, n_p)), use_sos=use_sos,
@@ -414,9 +415,9 @@ class PantographVectorEnv(gym.vector.VectorEnv):
             wire_up=np.zeros((B, 0)), wire_vel=np.zeros((B, 0)), code=sense.code, index=sense.index,
             scale=sensing.scale, low=sensing.low, high=sensing.high, x=np.zeros((B, n_p)),
             obs=np.zeros((B,) + self.single_observation_space.shape, dtype=np.float32), mean_F=np.zeros((B, n_p)),
-            ok=np.zeros(B, dtype=bool), info=np.zeros((B, INFO_LAYOUT(n_p, env.n_collectors)[-1][2])),
-            acc=np.zeros((B, 1, n_acc)), disp=np.zeros((B, 1, n_p)), vel=np.zeros((B, 1, n_p)), meas=np.zeros((B, 5, max(n_acc, n_p))),
-            sin=np.zeros((B, n_p)), cos=np.zeros((B, n_p)))
+            ok=np.zeros(B, dtype=bool), info=np.zeros((B, info_layout(n_p, env.n_collectors)[-1][2])),
+            acc=np.zeros((B, 1, n_acc)), disp=np.zeros((B, 1, n_p)), vel=np.zeros((B, 1, n_p)),
+            meas=np.zeros((B, 5, max(n_acc, n_p))), sin=np.zeros((B, n_p)), cos=np.zeros((B, n_p)))
         return self._bufs
 
     def _end_fused(self, rows, obs, rewards, truncated, infos) -> None:
@@ -433,7 +434,7 @@ class PantographVectorEnv(gym.vector.VectorEnv):
         obs[sel] = S.obs[sel]
         block = S.info.copy() if n == B else S.info[rows]  # (fresh arrays: the values are views of it)
         values = {}
-        for key, j0, j1, shape in INFO_LAYOUT(self.n_pantographs, self.env.n_collectors):
+        for key, j0, j1, shape in info_layout(self.n_pantographs, self.env.n_collectors):
             values[key] = block[:, j0] if not shape else block[:, j0:j1].reshape((n,) + shape)
             if key == "contact_force_N":  # (added up as numpy adds them, after it in the info)
                 values["pantograph_force_N"] = values[key].sum(axis=2)

@@ -137,5 +137,9 @@ def prune(root: Path, keep: Path | None = None, limit_bytes: float | None = None
             total -= size
             gone.append(f)
         except OSError:
+            continue
+        try:
+            (f.parent / f".{f.name}.lock").unlink()  # (its builder's lock file, if it had one)
+        except OSError:
             pass
     return gone

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pcenv.errors import ConfigError
 
 MAX_VALUES = 10_000  # per axis
-MAX_CASES = 100_000  # combinations (times repeats)
+MAX_CASES = 100_000  # combinations of the axes
 
 
 @dataclass(frozen=True)
