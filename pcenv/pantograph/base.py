@@ -79,6 +79,11 @@ class Pantograph(ABC):
         g = self.contact_geometry(j, lateral_m)
         return g.rows, g.normal, np.zeros((3, self.n_dof)), g.height_m
 
+    def table_point(self, j: int, lateral_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """What a sampled surface table stores for ``lateral_m`` (:meth:`surface_point`, unless a model
+        samples its surface on a grid of its own)."""
+        return self.surface_point(j, lateral_m)
+
     @property
     def lateral_range_m(self) -> float:
         """Half width of the surface the wire may run on (m)."""

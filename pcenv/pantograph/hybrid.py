@@ -14,6 +14,8 @@ and the penalty force acts along the surface normal, so it has X, Y and Z compon
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
@@ -22,7 +24,9 @@ import numpy as np
 from pcenv.errors import SimulationError
 from pcenv.pantograph.base import ContactGeometry, Pantograph
 from pcenv.pantograph.lumped import LumpedPantograph
-from pcenv.pantograph.strip import ReducedStrip
+from pcenv.pantograph.strip import ReducedStrip, SurfaceRows
+
+GRID_PER_M = 1e5  # the surface rows' grid: 10 um
 
 if TYPE_CHECKING:
     from pcenv.config.schema import HybridPantographParams
@@ -93,11 +97,20 @@ class HybridPantograph(Pantograph):
     def _surface_uncached(self, z_key: float):
         return self.strip.surface(z_key)
 
-    def _surface_at(self, lateral_m: float):
+    def _surface_at(self, lateral_m: float, on_grid: bool = False):
         if abs(lateral_m) >= self._half_width:
             raise SimulationError(f"the wire left the collector strip (lateral position {lateral_m:.3f} m, "
                                   f"strip half width {self._half_width:.3f} m)")
-        return self._surface(round(float(lateral_m), 5))  # 10 um grid: reuse rows along a pass
+        z = float(lateral_m)
+        key = round(z, 5)  # rows on a 10 um grid, reused along a pass
+        if on_grid or abs(z - key) <= 1e-12:
+            return self._surface(key)
+        # between two grid points: linear in z, so the surface (and the gap over it) is continuous
+        # and its force the gradient of the penalty potential, to the grid's second order (snapped to
+        # the grid, the gap jumped by the surface's slope times up to 5 um: energy not conserved)
+        lo = math.floor(z * GRID_PER_M) / GRID_PER_M
+        a, b = self._surface(round(lo, 5)), self._surface(round(lo + 1.0 / GRID_PER_M, 5))
+        return _between(a, b, (z - lo) * GRID_PER_M, z)
 
     def contact_row(self, j: int, lateral_m: float) -> np.ndarray:
         return self._embed(j, self._surface_at(lateral_m).y)
@@ -117,8 +130,16 @@ class HybridPantograph(Pantograph):
             normal = normal / np.linalg.norm(normal)
         return ContactGeometry(rows=rows, normal=normal, height_m=float(s.y_top_m) - self._y0)
 
+    def table_point(self, j: int, lateral_m: float):
+        """:meth:`surface_point` at the 10 um grid point nearest ``lateral_m``: what the modal kernel's
+        surface tables sample every 1 mm (a shift of at most 5 um, far inside those tables' own
+        linear interpolation between 1 mm points; kept so that the tables stay what they were)."""
+        return self._point(j, self._surface_at(lateral_m, on_grid=True))
+
     def surface_point(self, j: int, lateral_m: float):
-        s = self._surface_at(lateral_m)
+        return self._point(j, self._surface_at(lateral_m))
+
+    def _point(self, j: int, s):
         rows = self._embed(j, np.stack([s.x, s.y, s.z]))
         return (rows, np.asarray(s.normal0, dtype=float), self._embed(j, np.asarray(s.normal, dtype=float)),
                 float(s.y_top_m) - self._y0)
@@ -134,3 +155,13 @@ class HybridPantograph(Pantograph):
     def strip_frequencies_hz(self, n: int = 5) -> np.ndarray:
         """The strip's flexible frequencies on its suspension (pan-head held), lowest first."""
         return self.strip.flexible_frequencies_hz(n)
+
+
+def _between(a: SurfaceRows, b: SurfaceRows, s: float, z: float) -> SurfaceRows:
+    """The rows at z, a fraction s of the way from grid point a to grid point b (a + s (b - a), so a
+    field equal at both ends is taken unchanged); the normal renormalised."""
+    out = {f.name: getattr(a, f.name) + s * (getattr(b, f.name) - getattr(a, f.name))
+           for f in dataclasses.fields(a) if f.name != "z_m"}
+    n0 = out["normal0"]
+    out["normal0"] = n0 / np.linalg.norm(n0)
+    return SurfaceRows(z_m=z, **out)

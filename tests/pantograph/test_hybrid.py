@@ -39,6 +39,30 @@ def test_normal_is_vertical_on_the_flat_and_tilts_outwards_on_the_horns(hybrid):
         assert np.linalg.norm(horn.normal) == pytest.approx(1.0)
 
 
+def test_the_surface_is_linear_between_its_grid_points_and_continuous_across_them(hybrid):
+    """The rows are computed on a 10 um grid and interpolated between (snapped to the grid, the gap
+    jumped at every grid line and the force was not the penalty potential's gradient)."""
+    q = np.random.default_rng(0).normal(scale=1e-3, size=hybrid.n_dof)
+    z0, h = 0.51230, 1e-5  # a grid point on the horn's side, where the rows change fastest
+
+    def point(z):
+        rows, n0, dN, height = hybrid.surface_point(0, z)
+        return np.concatenate([rows.ravel(), n0, dN.ravel(), [height]])
+
+    a, b = point(z0), point(z0 + h)
+    assert np.abs(b - a).max() > 1e-8  # the surface does change over one grid step
+    mid = point(z0 + 0.3 * h)
+    n_rows = 3 * hybrid.n_dof
+    np.testing.assert_allclose(mid[:n_rows], (a + 0.3 * (b - a))[:n_rows], rtol=0, atol=1e-15)  # a + s (b - a)
+    for z in (z0, z0 + h):  # no jump at a grid point
+        np.testing.assert_allclose(point(z - 1e-10), point(z + 1e-10), rtol=1e-8, atol=1e-12)
+    g = [hybrid.contact_geometry(0, z, q) for z in (z0 - 1e-10, z0 + 1e-10)]
+    np.testing.assert_allclose(g[0].normal, g[1].normal, rtol=0, atol=1e-10)
+    # the modal kernel's tables still sample the nearest grid point
+    rows_t = hybrid.table_point(0, z0 + 0.3 * h)[0]
+    np.testing.assert_array_equal(rows_t, hybrid.surface_point(0, z0)[0])
+
+
 def test_static_contact_force_is_the_uplift_share_along_the_normal():
     # the wire rides on the horn at the supports when the stagger exceeds the flat half-length
     s = load_scenario("seed-350-rigid", QUICK + ["pantograph=hybrid", "catenary.stagger_m=0.8",

@@ -204,15 +204,16 @@ def _energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> tuple[fl
     return drift, kick
 
 
-def test_the_follower_contact_conserves_energy_and_the_undeformed_normal_does_not():
+def test_the_follower_contact_conserves_energy_to_second_order_and_the_undeformed_normal_does_not():
     drift, kick = _energy_drift("deformed", 1e-3)
-    assert drift < 1e-4 * kick  # measured 4.8e-5 of the kick
     drift_half, _ = _energy_drift("deformed", 5e-4)
-    assert drift_half < 1e-4 * kick
+    assert drift < 2e-6 * kick  # measured 7.5e-7 of the kick (4.8e-5 at every step while the surface
+    # rows were snapped to their 10 um grid, the gap jumping by the slope times up to 5 um)
+    assert 3.0 < drift / drift_half < 5.0  # the trapezoidal rule's order 2; measured 3.8
     # the undeformed normal's force is not the gradient of its gap when the point slides over the
-    # bent strip (the gap changes by the slope times the slide): 40 times the drift, measured
+    # bent strip (the gap changes by the slope times the slide)
     drift0, _ = _energy_drift("undeformed", 1e-3)
-    assert drift0 > 10 * drift
+    assert drift0 > 100 * drift
 
 
 def _modal_energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> float:

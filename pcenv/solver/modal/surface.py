@@ -51,15 +51,15 @@ def _surface_table_cached(pg_key, pg, j: int, n_dof: int):
 
 def _surface_table_build(pg, j: int):
     half = float(pg.lateral_range_m)
-    rows0, n00, dN0, h0 = pg.surface_point(j, 0.0)
+    rows0, n00, dN0, h0 = pg.table_point(j, 0.0)
     zs = np.arange(-half + 1e-6, half - 1e-6 + 0.5 * SURFACE_STEP_M, SURFACE_STEP_M)
     zs = zs[np.abs(zs) < half]
-    data = [pg.surface_point(j, float(z)) for z in (zs[0], zs[-1], 0.37 * half)]
+    data = [pg.table_point(j, float(z)) for z in (zs[0], zs[-1], 0.37 * half)]
     flat = all(np.array_equal(d[0], rows0) and np.array_equal(d[1], n00) and np.array_equal(d[2], dN0)
                and d[3] == h0 for d in data)
     if flat:
         return -0.0, 1.0, 1, rows0[None], n00[None], np.array([h0]), dN0[None]
-    pts = [pg.surface_point(j, float(z)) for z in zs]
+    pts = [pg.table_point(j, float(z)) for z in zs]
     rows = np.stack([p[0] for p in pts])
     n0 = np.stack([p[1] for p in pts])
     dN = np.stack([p[2] for p in pts])
