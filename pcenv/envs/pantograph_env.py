@@ -35,6 +35,12 @@ from pcenv.pantograph import Pantograph, build_pantograph
 from pcenv.solver.build import make_stepper
 
 RESET_OPTIONS = ("speed_kmh", "uplift_scale", "tension_scale", "irregularity_seed")
+# The rigid and hybrid heads' contact normal in the environments: still the undeformed strip's, the
+# one every shipped policy and tuned controller used, while the bundled pantograph files take the
+# deformed one. An open item, not a choice: the deformed normal moves the environments' figures by
+# up to 4 % (docs/environments.md, "Contact normal"); it is one override away:
+# overrides=["pantograph.contact_normal=deformed"].
+ENV_CONTACT_NORMAL = "undeformed"
 # Start and section of the bundled scenarios and studies:
 # (name, n_spans, span_m, pantograph offsets) -> (start_m, section_m).
 _LAYOUTS = {
@@ -223,7 +229,10 @@ class PantographEnv(gym.Env):
             data["start_m"] = p.start_m
         if p.section_m is not None:
             data["section_m"] = list(p.section_m) if isinstance(p.section_m, tuple) else p.section_m
-        data = resolve_scenario_dict(data, self.overrides)
+        # the environments' own contact normal (before the user's overrides, which may set it):
+        # `undeformed` (ENV_CONTACT_NORMAL); the bundled pantograph files take `deformed`
+        own = [f"pantograph.contact_normal={ENV_CONTACT_NORMAL}"] if p.pantograph_model in ("rigid", "hybrid") else []
+        data = resolve_scenario_dict(data, [*own, *self.overrides])
         cat = from_dict(CatenaryParams, data["catenary"], "catenary")
         if "start_m" not in data or "section_m" not in data:
             start, section = _default_layout(catenary, cat, offsets)

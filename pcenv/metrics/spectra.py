@@ -12,7 +12,7 @@ from scipy.integrate import trapezoid
 
 from .filters import _band_edges, _finite_1d, _positive
 
-__all__ = ["welch_spectrum", "dominant_frequency", "band_rms"]
+__all__ = ["welch_spectrum", "dominant_frequency", "band_rms", "third_octave_difference_db"]
 
 _DETRENDS = ("constant", "linear")
 
@@ -72,3 +72,20 @@ def band_rms(freq_hz, psd, band_hz) -> float:
             f"needs at least 2; freq_hz covers {f[0]:g} to {f[-1]:g} Hz"
         )
     return float(np.sqrt(trapezoid(p[inside], f[inside])))
+
+
+def third_octave_difference_db(ref_freq_hz, ref_psd, freq_hz, psd, f_max_hz=200.0, floor=1e-6) -> np.ndarray:
+    """Band-averaged PSD of a signal over a reference's, in dB, per third-octave band from 1 Hz up to
+    ``f_max_hz``, in the bands where the reference holds more than ``floor`` of its peak (the solvers'
+    agreement criterion: every band within 1 dB). Each spectrum may have its own frequency grid."""
+    fr, pr = _spectrum(ref_freq_hz, ref_psd)
+    fm, pm = _spectrum(freq_hz, psd)
+    out = []
+    edges = 2.0 ** np.arange(0, 9.01, 1 / 3)
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        if lo >= f_max_hz:
+            break
+        sr, sm = (fr >= lo) & (fr < min(hi, f_max_hz)), (fm >= lo) & (fm < min(hi, f_max_hz))
+        if sr.any() and pr[sr].mean() > floor * pr.max():
+            out.append(10 * np.log10(pm[sm].mean() / pr[sr].mean()))
+    return np.array(out)

@@ -43,16 +43,14 @@ EXPLANATIONS = {
     6: "Finding 6: the trailing pantograph's force fluctuates a little more than the leading one's, by about "
        "the same factor in both models (Fig. 16): not much more in the hybrid model, and in the rigid model not "
        "close to the leading one's, as the paper has it.",
-    7: "Finding 7: with the bundled contact normal, the undeformed strip's (vertical on the flat part), "
-       "friction along the sliding direction is along X to within 1e-7: the X force is 0.2 x the vertical "
-       "force in both models (their histories correlate fully), and the Z force is friction turned by the "
-       "strips' lateral vibration, 0.009 N std in the hybrid model and zero in the rigid one (nothing moves "
-       "its head sideways), hence the infinite ratio. With the deformed normal (`--set "
-       "pantograph.contact_normal=deformed`, both solvers, docs/pantographs.md) the Z force std on the seed "
-       "line at 350 km/h is 11.13 N (hybrid) against 11.54 N (rigid; modal solver, full settings; the "
-       "reference gives 11.13 and 11.53 N), a ratio of 0.96, so the criterion still misses: the Z force "
-       "comes mostly from the strips' roll on their mount springs, common to both models. X stays friction "
-       "in both (a wire's force is normal to its axis).",
+    7: "Finding 7: the bundled hybrid and rigid heads take the deformed normal (`pantograph.contact_normal: "
+       "deformed`, both solvers, docs/pantographs.md), so the force turns with the strips' roll and bending "
+       "slope: the Z force std on the seed line at 350 km/h is 11.13 N (hybrid) against 11.54 N (rigid), a "
+       "ratio of 0.96, so the criterion misses: the Z force comes mostly from the strips' roll on their mount "
+       "springs, common to both models. X is friction in both (a wire's force is normal to its axis), so its "
+       "histories correlate fully and its ratio is that of the vertical forces. With the undeformed normal "
+       "(`--set pantograph.contact_normal=undeformed`) Z is friction turned by the strips' lateral vibration "
+       "alone: 0.009 N std in the hybrid model, zero in the rigid one.",
 }
 
 

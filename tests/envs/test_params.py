@@ -182,3 +182,16 @@ def test_the_environment_reads_its_parameters(cls, kwargs):
     # what the built scenario decides (the overrides may change it) stays the environment's
     assert env.dt_s == env.scenario.solver.dt_s and env.n_spans == env.scenario.catenary.n_spans
     assert pickle.loads(pickle.dumps(env)).params == p
+
+
+@pytest.mark.parametrize("model", ["hybrid", "rigid"])
+def test_the_environments_pin_the_undeformed_normal_and_an_override_wins(model):
+    """The bundled pantograph files take the deformed normal; the environments keep the undeformed one
+    (docs/environments.md, "Contact normal": an open item), and the user's override comes after."""
+    from pcenv.config import load_scenario
+
+    assert load_scenario(f"seed-350-{model}").pantograph.contact_normal == "deformed"
+    quick = dict(QUICK["pcenv/Pantograph-v0"], pantograph_model=model)
+    assert PantographEnv(**quick).scenario.pantograph.contact_normal == "undeformed"
+    env = PantographEnv(**quick, overrides=["pantograph.contact_normal=deformed"])
+    assert env.scenario.pantograph.contact_normal == "deformed"

@@ -95,3 +95,21 @@ def test_invalid_arguments_raise(kwargs, name):
 def test_mismatched_spectrum_raises():
     with pytest.raises(ValueError, match="equal lengths"):
         band_rms([0.0, 1.0, 2.0], [1.0, 1.0], (0.0, 2.0))
+
+
+def test_third_octave_difference_is_the_band_ratio_in_db_on_either_grid():
+    from pcenv.metrics.spectra import third_octave_difference_db
+
+    f_ref = np.arange(0.0, 500.0, 0.1)
+    p_ref = 1.0 / (1.0 + f_ref)  # falls with frequency
+    f = np.arange(0.0, 500.0, 0.05)  # another grid
+    p = 2.0 / (1.0 + f) * np.where(f >= 64.0, 2.0, 1.0)  # x2 everywhere, x4 from 64 Hz
+    db = third_octave_difference_db(f_ref, p_ref, f, p, f_max_hz=200.0)
+    # bands [2**(k/3), 2**((k+1)/3)) from 1 Hz while they start below 200 Hz: k = 0 .. 22
+    assert db.size == 23
+    # x2 below 64 Hz = 2**6 (k < 18), x4 from there (the grids' band averages differ by < 0.1 dB)
+    np.testing.assert_allclose(db[:18], 10 * np.log10(2.0), atol=0.1)
+    np.testing.assert_allclose(db[18:], 10 * np.log10(4.0), atol=0.1)
+    # bands where the reference is under the floor are left out
+    quiet = np.where(f_ref < 100.0, p_ref, 1e-12)
+    assert third_octave_difference_db(f_ref, quiet, f, p, f_max_hz=200.0).size == 20

@@ -79,12 +79,13 @@ def test_two_strips_share_the_uplift_on_the_line():
 
 
 def test_friction_gives_a_longitudinal_force_on_the_3d_line():
-    s = load_scenario("seed-350-dsa380", QUICK + ["pantograph=rigid", "end_m=200", "section_m=[100, 180]"])
+    s = load_scenario("seed-350-dsa380", QUICK + ["pantograph=rigid", "end_m=200", "section_m=[100, 180]",
+                                                  "pantograph.contact_normal=undeformed"])
     r = simulate(s)
     fx, fy, fz = (r.force_component_N(0, k) for k in range(3))
     mu = s.pantograph.friction_coefficient
     assert mu > 0
-    # flat rigid strips: the normal is vertical, and they slide along X at the train speed (their own
+    # flat rigid strips, the undeformed normal: vertical, and they slide along X at the train speed (their own
     # and the wire's axial rates, a few cm/s, move the factor by under 1e-13); the regularised
     # Coulomb law gives mu V / sqrt(V^2 + reg^2) of the normal force, 1 - 5.3e-11 here
     v = s.speed_kmh / 3.6

@@ -21,3 +21,5 @@ uplift_on: 1                      # the lower frame
 aero: {c2_N_per_kmh2: 0.00095, c1_N_per_kmh: 0.0017, c0_N: -0.2}   # [P] published law
 contact_stiffness_N_m: 50000.0    # [A] as EN 50318
 friction_coefficient: 0.2         # [A] dry sliding of a carbon strip on a copper wire (0.2-0.3 is usual)
+contact_normal: deformed           # the force along the deformed strip's normal, its turn in the step
+                                   # (docs/pantographs.md); the environments pin `undeformed`

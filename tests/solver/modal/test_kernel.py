@@ -35,13 +35,14 @@ def test_small_interface_solver_matches_lapack_and_refuses_singular_systems():
 
 @pytest.mark.parametrize("friction", [0.0, 0.2])
 def test_blocks_at_rest_are_skipped_without_changing_the_result(friction):
-    """On the seed line the contact stays on the strips' flat part: the wires' lateral modes are
-    never forced, stay exactly at rest and are skipped; forcing the kernel to step them gives the
-    same bits without friction. With friction it wakes them (by design, kernel.py:
+    """On the seed line with the undeformed normal the contact stays on the strips' flat part and
+    pushes vertically: the wires' lateral modes are never forced, stay exactly at rest and are
+    skipped; forcing the kernel to step them gives the same bits without friction. With friction it wakes them (by design, kernel.py:
     friction_rows): stepped from the start, they take friction's lateral reaction on the wire, a
     few 1e-4 of the axial one, which moves the contact forces after 0.4 s by under 1 mN
     (measured 0.17 mN)."""
-    s = load_scenario("seed-350-hybrid", SEED_QUICK + [f"pantograph.friction_coefficient={friction}"])
+    s = load_scenario("seed-350-hybrid", SEED_QUICK + [f"pantograph.friction_coefficient={friction}",
+                                                    "pantograph.contact_normal=undeformed"])
     st = ModalStepper(build_system(s), s.solver.dt_s)
     blk, type_blk = st._mod.blk, st._mod.type_blk
     lateral = int(type_blk[2])

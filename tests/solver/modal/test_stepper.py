@@ -15,6 +15,7 @@ from scipy.signal import welch
 
 from pcenv.config.bundled import load_scenario
 from pcenv.errors import SimulationError
+from pcenv.metrics.spectra import third_octave_difference_db
 from pcenv.simulation import build_system, simulate
 from pcenv.solver import cache as cache_mod
 from pcenv.solver.modal import ModalStepper, integrate_modal
@@ -42,18 +43,7 @@ def _psd(res):
 def _band_db(ref, mod, f_max=200.0):
     """Band-averaged (1/3 octave) PSD of the total contact force: modal over reference, in dB,
     in the bands where the reference holds more than 1e-6 of its peak."""
-    fr, pr = _psd(ref)
-    fm, pm = _psd(mod)
-    out = []
-    edges = 2.0 ** np.arange(0, 9.01, 1 / 3)
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        if lo >= f_max:
-            break
-        sr = (fr >= lo) & (fr < min(hi, f_max))
-        sm = (fm >= lo) & (fm < min(hi, f_max))
-        if sr.any() and pr[sr].mean() > 1e-6 * pr.max():
-            out.append(10 * np.log10(pm[sm].mean() / pr[sr].mean()))
-    return np.array(out)
+    return third_octave_difference_db(*_psd(ref), *_psd(mod), f_max_hz=f_max)
 
 
 def _assert_agree(ref, mod):

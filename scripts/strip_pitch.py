@@ -1,0 +1,62 @@
+"""How far the hybrid's front strip pitches (twists about Z) under the wire on `seed-350-hybrid`, and
+how often a strip of finite width would touch the wire at an edge (docs/pantographs.md, the
+hybrid's X acceleration).
+
+Steps the bundled scenario with the modal solver and, in the section, takes the strip's section
+rotation about Z at the contact point (the surface rows' ``twist`` on the strip's coordinates) and
+the penetration lam / k_c. A straight wire across a strip of width w pitched by phi touches it over
+its whole width only while (w / 2) |phi| < penetration; otherwise at one edge. Prints the pitch's
+rms and largest value, the penetration, the share of samples past that bound for w = 40 mm (the
+carbon's width, configs/strips/seed-strip.yaml), and the pitch stiffness a uniform penalty over the
+width would add in full contact, k_c w^2 / 12.
+
+    .venv/bin/python scripts/strip_pitch.py [--set key=value ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from pcenv.config import load_scenario
+from pcenv.simulation import build_system
+from pcenv.solver.modal import ModalStepper
+
+WIDTH_M = 0.04
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--set", action="append", default=[], dest="overrides")
+    args = ap.parse_args(argv)
+    s = load_scenario("seed-350-hybrid", args.overrides)
+    sy = build_system(s)
+    st = ModalStepper(sy, s.solver.dt_s)
+    pg, c0 = sy.pantographs[0], sy.collectors[0]
+    m, k_c = pg._m, pg.params.contact_stiffness_N_m
+    x0, x1 = s.section_m
+    pitch, pen = [], []
+    while True:
+        st.step()
+        x = sy.collector_x(c0, st.t_s)
+        if x > x1:
+            break
+        if x < x0:
+            continue
+        q = st.u[c0.dof_offset:c0.dof_offset + c0.n_dof]
+        lateral = float(sy.catenary.geo.stagger_m(x))
+        pitch.append(float(pg._surface_at(lateral).twist @ q[:m]))
+        pen.append(float(st.lam_c[0]) / k_c)
+    pitch, pen = np.array(pitch), np.array(pen)
+    edge = np.mean(0.5 * WIDTH_M * np.abs(pitch) > pen)
+    print(f"front strip pitch at the contact: rms {np.sqrt(np.mean(pitch**2)):.3f} rad, largest {np.abs(pitch).max():.3f} rad")
+    print(f"penetration lam / k_c: mean {1e3 * pen.mean():.2f} mm")
+    print(f"samples where a {1e3 * WIDTH_M:.0f} mm wide strip would touch at an edge: {100 * edge:.1f} %")
+    print(f"pitch stiffness of a uniform penalty over the width, k_c w^2 / 12: {k_c * WIDTH_M**2 / 12:.2f} N m/rad "
+          f"(the mounts' restraint: {pg.params.strip.mount.rot_z_stiffness_Nm_rad:g} N m/rad)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
