@@ -27,6 +27,7 @@ from pcenv.pantograph.lumped import LumpedPantograph
 from pcenv.pantograph.strip import ReducedStrip, SurfaceRows
 
 GRID_PER_M = 1e5  # the surface rows' grid: 10 um
+_ROW_FIELDS = tuple(f.name for f in dataclasses.fields(SurfaceRows) if f.name != "z_m")  # interpolated
 
 if TYPE_CHECKING:
     from pcenv.config.schema import HybridPantographParams
@@ -160,8 +161,7 @@ class HybridPantograph(Pantograph):
 def _between(a: SurfaceRows, b: SurfaceRows, s: float, z: float) -> SurfaceRows:
     """The rows at z, a fraction s of the way from grid point a to grid point b (a + s (b - a), so a
     field equal at both ends is taken unchanged); the normal renormalised."""
-    out = {f.name: getattr(a, f.name) + s * (getattr(b, f.name) - getattr(a, f.name))
-           for f in dataclasses.fields(a) if f.name != "z_m"}
+    out = {k: getattr(a, k) + s * (getattr(b, k) - getattr(a, k)) for k in _ROW_FIELDS}
     n0 = out["normal0"]
     out["normal0"] = n0 / np.linalg.norm(n0)
     return SurfaceRows(z_m=z, **out)
