@@ -8,7 +8,7 @@ import numpy as np
 
 from pcenv.config.schema import ScenarioParams
 from pcenv.solver.build import build_system, make_stepper
-from pcenv.solver.result import SimulationResult
+from pcenv.solver.result import SimulationResult, merge_contacts
 
 
 def simulate(s: ScenarioParams, progress: bool = False) -> SimulationResult:
@@ -28,7 +28,10 @@ def simulate(s: ScenarioParams, progress: bool = False) -> SimulationResult:
     finally:
         if bar is not None:
             bar.close()
-    collector_of = [(c.pantograph, c.index) for c in system.collectors]
+    strips = [(c.pantograph, system.pantographs[c.pantograph].strip_of(c.index)) for c in system.collectors]
+    collector_of = list(dict.fromkeys(strips))  # one entry per strip, in the collectors' order
+    if len(collector_of) < len(strips):  # several contacts across a strip's width: reported per strip
+        raw = merge_contacts(raw, [[g for g, k in enumerate(strips) if k == key] for key in collector_of])
     support_x = np.array(s.catenary.support_positions_m[1:-1])
     return SimulationResult(scenario=s, raw=raw, collector_of=collector_of, support_x_m=support_x,
                             wall_s=time.perf_counter() - t0, solver=s.solver.kind)

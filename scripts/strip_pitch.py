@@ -4,7 +4,8 @@ hybrid's X acceleration).
 
 Steps the bundled scenario with the modal solver and, in the section, takes the strip's section
 rotation about Z at the contact point (the surface rows' ``twist`` on the strip's coordinates) and
-the penetration lam / k_c. A straight wire across a strip of width w pitched by phi touches it over
+the penetration (the strip's contact forces over k_c: with contacts across the width, their mean
+penetration). A straight wire across a strip of width w pitched by phi touches it over
 its whole width only while (w / 2) |phi| < penetration; otherwise at one edge. Prints the pitch's
 rms and largest value, the penetration, the share of samples past that bound for w = 40 mm (the
 carbon's width, configs/strips/seed-strip.yaml), and the pitch stiffness a uniform penalty over the
@@ -23,7 +24,7 @@ from pcenv.config import load_scenario
 from pcenv.simulation import build_system
 from pcenv.solver.modal import ModalStepper
 
-WIDTH_M = 0.04
+WIDTH_M = 0.04  # the carbon (pantograph.contact_width_m in the bundled file)
 
 
 def main(argv=None) -> int:
@@ -34,7 +35,7 @@ def main(argv=None) -> int:
     sy = build_system(s)
     st = ModalStepper(sy, s.solver.dt_s)
     pg, c0 = sy.pantographs[0], sy.collectors[0]
-    m, k_c = pg._m, pg.params.contact_stiffness_N_m
+    m, k_c, n_w = pg._m, pg.params.contact_stiffness_N_m, pg.params.contact_width_points
     x0, x1 = s.section_m
     pitch, pen = [], []
     while True:
@@ -47,7 +48,7 @@ def main(argv=None) -> int:
         q = st.u[c0.dof_offset:c0.dof_offset + c0.n_dof]
         lateral = float(sy.catenary.geo.stagger_m(x))
         pitch.append(float(pg._surface_at(lateral).twist @ q[:m]))
-        pen.append(float(st.lam_c[0]) / k_c)
+        pen.append(float(st.lam_c[:n_w].sum()) / k_c)  # the front strip's contacts across its width
     pitch, pen = np.array(pitch), np.array(pen)
     edge = np.mean(0.5 * WIDTH_M * np.abs(pitch) > pen)
     print(f"front strip pitch at the contact: rms {np.sqrt(np.mean(pitch**2)):.3f} rad, largest {np.abs(pitch).max():.3f} rad")

@@ -219,6 +219,10 @@ class RigidPantographParams:
     friction_coefficient: float = field(default=0.0, metadata={"ge": 0.0, "le": 1.0})  # strip on wire, sliding
     # the contact force's direction: vertical, or normal to the rolled strip (both solvers)
     contact_normal: Literal["undeformed", "deformed"] = "undeformed"
+    # contacts across each strip's width, as the hybrid's (a rigid strip does not pitch, so they move as
+    # one; the wire meets them at their own X)
+    contact_width_points: int = field(default=1, metadata={"ge": 1, "le": 8})
+    contact_width_m: float = field(default=0.04, metadata=_pos("m"))
     kind: Literal["rigid"] = "rigid"
     source: str = ""
 
@@ -254,6 +258,11 @@ class HybridPantographParams:
     # the contact force's direction: the undeformed strip surface's normal at the contact point, or
     # the deformed strip's, with its linearisation in the step (both solvers)
     contact_normal: Literal["undeformed", "deformed"] = "undeformed"
+    # the wire meets a strip across its width (the carbon's, along X): the penalty spread evenly over
+    # contact_width_m, integrated at contact_width_points Gauss points, each its own contact (1: one
+    # contact on the strip's centre line, the width ignored)
+    contact_width_points: int = field(default=1, metadata={"ge": 1, "le": 8})
+    contact_width_m: float = field(default=0.04, metadata=_pos("m"))
     kind: Literal["hybrid"] = "hybrid"
     source: str = ""
 

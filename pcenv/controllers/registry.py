@@ -33,7 +33,7 @@ def env_key(env) -> tuple[str, str]:
 
 # fields added after gains were tuned, at the value that keeps the plant as it was: left out of the
 # parameters' digest there, so the stored keys still match (any other value changes the digest)
-LATER_DEFAULTS = {"contact_normal": "undeformed"}
+LATER_DEFAULTS = {"contact_normal": "undeformed", "contact_width_points": 1, "contact_width_m": 0.04}
 
 
 def _params_repr(p) -> str:

@@ -41,6 +41,10 @@ RESET_OPTIONS = ("speed_kmh", "uplift_scale", "tension_scale", "irregularity_see
 # up to 4 % (docs/environments.md, "Contact normal"); it is one override away:
 # overrides=["pantograph.contact_normal=deformed"].
 ENV_CONTACT_NORMAL = "undeformed"
+# One contact per strip (on its centre line), as the environments were built and tuned with; the bundled
+# `hybrid` file spreads it over the carbon's width (pantograph.contact_width_points), which these
+# environments' per-strip sensing and reward do not handle yet: pinned, and a value above 1 is refused.
+ENV_CONTACT_WIDTH_POINTS = 1
 # Start and section of the bundled scenarios and studies:
 # (name, n_spans, span_m, pantograph offsets) -> (start_m, section_m).
 _LAYOUTS = {
@@ -231,7 +235,9 @@ class PantographEnv(gym.Env):
             data["section_m"] = list(p.section_m) if isinstance(p.section_m, tuple) else p.section_m
         # the environments' own contact normal (before the user's overrides, which may set it):
         # `undeformed` (ENV_CONTACT_NORMAL); the bundled pantograph files take `deformed`
-        own = [f"pantograph.contact_normal={ENV_CONTACT_NORMAL}"] if p.pantograph_model in ("rigid", "hybrid") else []
+        own = ([f"pantograph.contact_normal={ENV_CONTACT_NORMAL}",
+                f"pantograph.contact_width_points={ENV_CONTACT_WIDTH_POINTS}"]
+               if p.pantograph_model in ("rigid", "hybrid") else [])
         data = resolve_scenario_dict(data, [*own, *self.overrides])
         cat = from_dict(CatenaryParams, data["catenary"], "catenary")
         if "start_m" not in data or "section_m" not in data:
@@ -265,6 +271,11 @@ class PantographEnv(gym.Env):
         if self.n_substeps < 1 or abs(n_sub - self.n_substeps) > 1e-6:
             raise _bad("control_dt_s", control_dt_s,
                        f"must be a whole multiple of the solver time step dt_s={self.dt_s:g} s")
+        width_points = getattr(s.pantograph, "contact_width_points", 1)
+        if width_points != 1:
+            raise _bad("pantograph.contact_width_points", width_points,
+                       "the environments take one contact per strip (1); several across a strip's width are "
+                       "for pcenv simulate and the studies")
         self._pantograph = build_pantograph(s.pantograph)
         self._coll_offsets = np.asarray(self._pantograph.collector_offsets_m, dtype=float)
         self.n_collectors = int(self._pantograph.n_collectors)

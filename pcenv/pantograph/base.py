@@ -124,9 +124,37 @@ class Pantograph(ABC):
     def n_collectors(self) -> int:
         return self.contact_rows.shape[0]
 
+    # contacts per strip (pantograph.contact_width_points): Gauss points across its width, each with
+    # its offset along X and its share of the strip's penalty; one on the centre line unless set
+    _nw: int = 1
+    _x_off = np.zeros(1)
+    _w_share = np.ones(1)
+
+    def _width_points(self, n: int, width_m: float) -> None:
+        """n Gauss-Legendre points across a strip's width (one: the centre line), each strip's ordered
+        from behind to ahead (ascending X); each carries its weight over 2 of the strip's penalty and of
+        its share of the uplift."""
+        xi, wts = np.polynomial.legendre.leggauss(n)
+        self._nw, self._x_off, self._w_share = n, xi * (width_m / 2), wts / 2
+
+    def _strip_offsets(self, strip_x_m: np.ndarray) -> np.ndarray:
+        """The collectors' offsets along X: each strip's, plus its points' across the width."""
+        return (np.asarray(strip_x_m, dtype=float)[:, None] + self._x_off[None, :]).ravel()
+
+    def strip_of(self, j: int) -> int:
+        """The strip (or lumped collector) that collector j belongs to: itself, unless the model puts
+        several contacts across each strip's width."""
+        return j // self._nw
+
+    def collector_stiffness_N_m(self, j: int) -> float:
+        """Collector j's penalty stiffness (N/m): the pantograph's, or its point's share of it."""
+        return self.contact_stiffness_N_m * float(self._w_share[j % self._nw])
+
     def static_shares(self) -> np.ndarray:
-        """Share of the uplift each collector carries at rest (sums to 1)."""
-        return np.full(self.n_collectors, 1.0 / self.n_collectors)
+        """Share of the uplift each collector carries at rest (sums to 1): equal per strip, split over
+        its points by their weights."""
+        n_strips = self.n_collectors // self._nw
+        return np.tile(self._w_share, n_strips) / n_strips
 
     def free_frequencies_hz(self) -> np.ndarray:
         """Undamped natural frequencies with no wire (the car body as ground)."""

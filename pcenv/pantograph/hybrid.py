@@ -72,8 +72,9 @@ class HybridPantograph(Pantograph):
         self._M, self._K, self._C = 0.5 * (M + M.T), 0.5 * (K + K.T), 0.5 * (C + C.T)
         self._up = np.zeros(n)
         self._up[upper + (p.uplift_on % nf)] = 1.0
+        self._width_points(p.contact_width_points, p.contact_width_m)  # contacts across each strip's width
         half = p.strip_spacing_m / 2
-        self._offsets = np.array([half, -half])
+        self._offsets = self._strip_offsets([half, -half])
         self._m = m
         self._half_width = p.strip.geometry.total_length_m / 2
         self._y0 = float(p.strip.geometry.y_top(0.0))
@@ -95,39 +96,42 @@ class HybridPantograph(Pantograph):
         out[..., j * self._m:(j + 1) * self._m] = rows
         return out
 
-    def _surface_uncached(self, z_key: float):
-        return self.strip.surface(z_key)
+    def _surface_uncached(self, z_key: float, x_off: float = 0.0):
+        return self.strip.surface(z_key, x_off)
 
-    def _surface_at(self, lateral_m: float, on_grid: bool = False):
+    def _surface_at(self, lateral_m: float, on_grid: bool = False, j: int = 0):
+        """Collector j's surface rows at ``lateral_m`` (its strip's, at its point across the width)."""
         if abs(lateral_m) >= self._half_width:
             raise SimulationError(f"the wire left the collector strip (lateral position {lateral_m:.3f} m, "
                                   f"strip half width {self._half_width:.3f} m)")
         z = float(lateral_m)
         key = round(z, 5)  # rows on a 10 um grid, reused along a pass
+        x_off = float(self._x_off[j % self._nw])
         if on_grid or abs(z - key) <= 1e-12:
-            return self._surface(key)
+            return self._surface(key, x_off)
         # between two grid points: linear in z, so the surface (and the gap over it) is continuous
         # and its force the gradient of the penalty potential, to the grid's second order (snapped to
         # the grid, the gap jumped by the surface's slope times up to 5 um: energy not conserved)
         lo = math.floor(z * GRID_PER_M) / GRID_PER_M
-        a, b = self._surface(round(lo, 5)), self._surface(round(lo + 1.0 / GRID_PER_M, 5))
+        a, b = self._surface(round(lo, 5), x_off), self._surface(round(lo + 1.0 / GRID_PER_M, 5), x_off)
         return _between(a, b, (z - lo) * GRID_PER_M, z)
 
     def contact_row(self, j: int, lateral_m: float) -> np.ndarray:
-        return self._embed(j, self._surface_at(lateral_m).y)
+        return self._embed(self.strip_of(j), self._surface_at(lateral_m, j=j).y)
 
     @property
     def contact_rows(self) -> np.ndarray:
-        return np.stack([self.contact_row(j, 0.0) for j in range(self.N_STRIPS)])
+        return np.stack([self.contact_row(j, 0.0) for j in range(self.N_STRIPS * self._nw)])
 
     def contact_geometry(self, j: int, lateral_m: float, q: np.ndarray | None = None) -> ContactGeometry:
         """The strip's surface at ``lateral_m``: profile height, and the normal of the surface as
         deformed in state q (strip bending and twist tilt it, giving X and Z force components)."""
-        s = self._surface_at(lateral_m)
-        rows = self._embed(j, np.stack([s.x, s.y, s.z]))
+        s = self._surface_at(lateral_m, j=j)
+        i = self.strip_of(j)
+        rows = self._embed(i, np.stack([s.x, s.y, s.z]))
         normal = np.asarray(s.normal0, dtype=float)
         if q is not None:
-            normal = normal + s.normal @ q[j * self._m:(j + 1) * self._m]
+            normal = normal + s.normal @ q[i * self._m:(i + 1) * self._m]
             normal = normal / np.linalg.norm(normal)
         return ContactGeometry(rows=rows, normal=normal, height_m=float(s.y_top_m) - self._y0)
 
@@ -135,15 +139,21 @@ class HybridPantograph(Pantograph):
         """:meth:`surface_point` at the 10 um grid point nearest ``lateral_m``: what the modal kernel's
         surface tables sample every 1 mm (a shift of at most 5 um, far inside those tables' own
         linear interpolation between 1 mm points; kept so that the tables stay what they were)."""
-        return self._point(j, self._surface_at(lateral_m, on_grid=True))
+        return self._point(j, self._surface_at(lateral_m, on_grid=True, j=j))
 
     def surface_point(self, j: int, lateral_m: float):
-        return self._point(j, self._surface_at(lateral_m))
+        return self._point(j, self._surface_at(lateral_m, j=j))
 
     def _point(self, j: int, s):
-        rows = self._embed(j, np.stack([s.x, s.y, s.z]))
-        return (rows, np.asarray(s.normal0, dtype=float), self._embed(j, np.asarray(s.normal, dtype=float)),
+        i = self.strip_of(j)
+        rows = self._embed(i, np.stack([s.x, s.y, s.z]))
+        return (rows, np.asarray(s.normal0, dtype=float), self._embed(i, np.asarray(s.normal, dtype=float)),
                 float(s.y_top_m) - self._y0)
+
+    def sensor_rows(self, j: int) -> np.ndarray:
+        """The accelerometer at collector j's strip's centre (on the centre line, whatever j's point)."""
+        s = self._surface(0.0, 0.0)
+        return self._embed(self.strip_of(j), np.stack([s.x, s.y, s.z]))
 
     @property
     def lateral_range_m(self) -> float:
@@ -151,7 +161,7 @@ class HybridPantograph(Pantograph):
 
     @property
     def collector_mass_kg(self):
-        return np.full(self.N_STRIPS, self.strip.mass_kg)
+        return np.tile(self._w_share, self.N_STRIPS) * self.strip.mass_kg
 
     def strip_frequencies_hz(self, n: int = 5) -> np.ndarray:
         """The strip's flexible frequencies on its suspension (pan-head held), lowest first."""

@@ -62,18 +62,22 @@ class RigidPantograph(Pantograph):
         self._M, self._K, self._C = M, K, C
         self._up = np.zeros(n)
         self._up[upper + (p.uplift_on % nf)] = 1.0
+        self._width_points(p.contact_width_points, p.contact_width_m)  # contacts across each strip's width
         half = p.strip_spacing_m / 2
-        self._offsets = np.array([half, -half])
+        self._offsets = self._strip_offsets([half, -half])
 
     @property
     def contact_rows(self) -> np.ndarray:
         """Rows at the strip centres (z = 0)."""
-        return np.stack([self.contact_row(j, 0.0) for j in range(self.N_STRIPS)])
+        return np.stack([self.contact_row(j, 0.0) for j in range(self.N_STRIPS * self._nw)])
 
     def contact_row(self, j: int, lateral_m: float) -> np.ndarray:
+        """Collector j's vertical motion: its strip's bounce and roll (a rigid strip does not pitch, so
+        a point across its width moves as the centre line)."""
         row = np.zeros(self.n_dof)
-        row[self.DOF_PER_STRIP * j] = 1.0
-        row[self.DOF_PER_STRIP * j + 1] = lateral_m
+        i = self.DOF_PER_STRIP * self.strip_of(j)
+        row[i] = 1.0
+        row[i + 1] = lateral_m
         return row
 
     def contact_geometry(self, j: int, lateral_m: float, q: np.ndarray | None = None) -> ContactGeometry:
@@ -81,22 +85,23 @@ class RigidPantograph(Pantograph):
         strip's translations along X and Z. Its normal is vertical, or, in state q, the rolled
         strip's (0, 1, -theta) normalised (the surface y + z theta slopes by theta)."""
         rows = np.zeros((3, self.n_dof))
-        rows[0, self.DOF_PER_STRIP * j + 2] = 1.0
+        i = self.DOF_PER_STRIP * self.strip_of(j)
+        rows[0, i + 2] = 1.0
         rows[1] = self.contact_row(j, lateral_m)
-        rows[2, self.DOF_PER_STRIP * j + 3] = 1.0
+        rows[2, i + 3] = 1.0
         normal = np.array([0.0, 1.0, 0.0])
         if q is not None:
-            normal[2] = -q[self.DOF_PER_STRIP * j + 1]
+            normal[2] = -q[i + 1]
             normal /= np.linalg.norm(normal)
         return ContactGeometry(rows=rows, normal=normal)
 
     def surface_point(self, j: int, lateral_m: float):
         g = self.contact_geometry(j, lateral_m)
         dN = np.zeros((3, self.n_dof))
-        dN[2, self.DOF_PER_STRIP * j + 1] = -1.0  # the roll turns the normal in the Y-Z plane
+        dN[2, self.DOF_PER_STRIP * self.strip_of(j) + 1] = -1.0  # the roll turns the normal in the Y-Z plane
         return g.rows, g.normal, dN, g.height_m
 
     @property
     def collector_mass_kg(self):
-        return np.full(self.N_STRIPS, self.params.strip_mass_kg)
+        return np.tile(self._w_share, self.N_STRIPS) * self.params.strip_mass_kg
 

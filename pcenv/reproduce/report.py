@@ -30,9 +30,11 @@ EXPLANATIONS = {
        "(see the ratios above), outside the 3 % margin. The peak is broad (Fig. 8) and under --quick the 1 ms "
        "step lowers frequencies near 110 Hz by about 4 % (omega dt = 0.7), so a run at the full settings is "
        "needed before reading more into the difference.",
-    4: "Finding 4: both models first lose contact of the total force at the same sweep speed, and by nearly "
-       "the same amount at every speed (Fig. 7); as in findings 1 and 2, their vertical dynamics are nearly the "
-       "same with this contact stiffness.",
+    4: "Finding 4: the hybrid model does not lose contact of the total force at a lower sweep speed than the "
+       "rigid one (Fig. 7); at the full settings it first loses it at a higher one, the reverse of the paper's "
+       "order. With the penalty spread over each strip's width the strips' pitch is held back and the hybrid's "
+       "total force fluctuates a little less than the rigid's (finding 1); as in findings 1 and 2, their "
+       "vertical dynamics are nearly the same with this contact stiffness.",
     5: "Finding 5: the paper does not say how it imposed its 20 mm height error, so two shapes are run, both "
        "raising the wire by 20 mm at 371 m. The dropper length error (`irregularity.defects` by dropper) raises "
        "its static height with linear ramps to the neighbouring droppers (363 and 379 m): a 16 m wide bump, "
@@ -40,12 +42,12 @@ EXPLANATIONS = {
        "surface (by position) is passed in 10 ms: the wire rises away from the strips, which lose contact "
        "there and meet it again softly. In neither shape does either model's vertical strip acceleration rise "
        "near the defect (Figs. 13, 14 and 13 b, 14 b), and the two models react alike.",
-    6: "Finding 6: the trailing pantograph's force fluctuates a little more than the leading one's, by about "
-       "the same factor in both models (Fig. 16): not much more in the hybrid model, and in the rigid model not "
-       "close to the leading one's, as the paper has it.",
+    6: "Finding 6: the trailing pantograph's force fluctuates more than the leading one's in the hybrid model, "
+       "as the paper has it, but in the rigid model it does too (Fig. 16), where the paper has the rear close "
+       "to the front: the rigid clause misses, so the contrast between the models is not there.",
     7: "Finding 7: the bundled hybrid and rigid heads take the deformed normal (`pantograph.contact_normal: "
        "deformed`, both solvers, docs/pantographs.md), so the force turns with the strips' roll and bending "
-       "slope: the Z force std on the seed line at 350 km/h is 11.13 N (hybrid) against 11.54 N (rigid), a "
+       "slope: the Z force std on the seed line at 350 km/h is 11.09 N (hybrid) against 11.54 N (rigid), a "
        "ratio of 0.96, so the criterion misses: the Z force comes mostly from the strips' roll on their mount "
        "springs, common to both models. X is friction in both (a wire's force is normal to its axis), so its "
        "histories correlate fully and its ratio is that of the vertical forces. With the undeformed normal "

@@ -31,6 +31,23 @@ class RawHistory:
     active_set_iterations: np.ndarray
 
 
+def merge_contacts(raw: RawHistory, groups: list[list[int]]) -> RawHistory:
+    """The history per strip from one with several contacts per strip (``groups``: each strip's
+    collectors, in order): forces summed, the position the contacts' mean, the accelerometer's
+    motion (the strip's centre, the same for each of its contacts) taken from the first."""
+    first = [g[0] for g in groups]
+
+    def add(a):
+        return np.stack([a[:, g].sum(axis=1) for g in groups], axis=1)
+
+    return RawHistory(
+        t_s=raw.t_s, collector_x_m=np.stack([raw.collector_x_m[:, g].mean(axis=1) for g in groups], axis=1),
+        contact_force_N=add(raw.contact_force_N), collector_disp_m=raw.collector_disp_m[:, first],
+        collector_accel_ms2=raw.collector_accel_ms2[:, first], support_uplift_m=raw.support_uplift_m,
+        contact_force_xyz_N=add(raw.contact_force_xyz_N), collector_accel_xyz_ms2=raw.collector_accel_xyz_ms2[:, first],
+        slack_droppers=raw.slack_droppers, active_set_iterations=raw.active_set_iterations)
+
+
 @dataclass
 class SimulationResult:
     """Time series of one run. Pantograph 0 leads; collector 0 is a pantograph's front strip."""

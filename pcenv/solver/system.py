@@ -59,7 +59,7 @@ class CoupledSystem:
             shares = pg.static_shares()
             for j in range(pg.n_collectors):
                 self.collectors.append(Collector(i, j, off, pg.n_dof, float(pg.collector_offsets_m[j]),
-                                                 pg.contact_stiffness_N_m, 0.0, float(shares[j]),
+                                                 pg.collector_stiffness_N_m(j), 0.0, float(shares[j]),
                                                  len(self.collectors)))
             off += pg.n_dof
         self.n_dof = off

@@ -195,3 +195,18 @@ def test_the_environments_pin_the_undeformed_normal_and_an_override_wins(model):
     assert PantographEnv(**quick).scenario.pantograph.contact_normal == "undeformed"
     env = PantographEnv(**quick, overrides=["pantograph.contact_normal=deformed"])
     assert env.scenario.pantograph.contact_normal == "deformed"
+
+
+@pytest.mark.parametrize("model", ["hybrid", "rigid"])
+def test_the_environments_pin_one_contact_per_strip_and_refuse_more(model):
+    """The bundled hybrid file spreads the contact over each strip's width (two points); the environments
+    keep one per strip (their sensing and reward are per strip) and refuse an override of more, naming it."""
+    from pcenv.config import load_scenario
+    from pcenv.config.loader import ArgumentError
+
+    assert load_scenario("seed-350-hybrid").pantograph.contact_width_points == 2
+    quick = dict(QUICK["pcenv/Pantograph-v0"], pantograph_model=model)
+    env = PantographEnv(**quick)
+    assert env.scenario.pantograph.contact_width_points == 1 and env.n_collectors == 2
+    with pytest.raises(ArgumentError, match=r"pantograph.contact_width_points=2: the environments take one"):
+        PantographEnv(**quick, overrides=["pantograph.contact_width_points=2"])

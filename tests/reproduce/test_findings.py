@@ -33,14 +33,14 @@ def found(run):
     return {f.number: f for f in run.findings}
 
 
-@pytest.mark.xfail(strict=True, reason="measured unfiltered std 74.6 N hybrid vs 77.0 N rigid (ratio 0.97 < 1.1; "
-                   "0-20 Hz 0.97, 20-200 Hz 0.96); " + CONTACT)
+@pytest.mark.xfail(strict=True, reason="measured unfiltered std 73.4 N hybrid vs 77.0 N rigid (ratio 0.95 < 1.1; "
+                   "0-20 Hz 0.95, 20-200 Hz 1.02); " + CONTACT)
 def test_1_hybrid_contact_force_fluctuates_more(found):
     v = found[1].values["raw"]
     assert v["std_hybrid_N"] >= F.STD_RATIO_MIN * v["std_rigid_N"], found[1].ours
 
 
-@pytest.mark.xfail(strict=True, reason="measured peak a_y 6.3 g hybrid vs 6.5 g rigid (ratio 0.96 < 3); " + CONTACT)
+@pytest.mark.xfail(strict=True, reason="measured peak a_y 5.6 g hybrid vs 6.5 g rigid (ratio 0.86 < 3); " + CONTACT)
 def test_2_hybrid_vertical_acceleration_much_larger(found):
     v = found[2].values
     assert v["peak_hybrid_g"] >= F.ACCEL_RATIO_MIN * v["peak_rigid_g"], found[2].ours
@@ -60,8 +60,8 @@ def test_3b_peak_moves_with_the_strips_second_mode(found):
     assert found[3].holds
 
 
-@pytest.mark.xfail(strict=True, reason="measured: both models first lose total contact at 350 km/h (0.19 % hybrid, "
-                   "0.19 % rigid), nearly equal loss at every speed; " + CONTACT)
+@pytest.mark.xfail(strict=True, reason="measured: both models first lose total contact at 350 km/h (0.03 % hybrid, "
+                   "0.19 % rigid), the hybrid less at every speed (400 km/h: 0.52 against 1.74 %); " + CONTACT)
 def test_4_contact_loss_starts_at_lower_speed_for_hybrid(found):
     v = found[4].values
     assert v["onset_hybrid_kmh"] is not None, found[4].ours
@@ -69,7 +69,7 @@ def test_4_contact_loss_starts_at_lower_speed_for_hybrid(found):
 
 
 @pytest.mark.xfail(strict=True, reason="measured hybrid peak a_y within 10 m of 371 m over the peak elsewhere: "
-                   "0.69 for the dropper error (rigid 0.54), 0.78 for the 1 m bump (rigid 0.63), both < 2: the "
+                   "0.75 for the dropper error (rigid 0.54), 0.72 for the 1 m bump (rigid 0.63), both < 2: the "
                    "dropper-length error is a 16 m wide, 20 mm bump (linear ramps to the neighbouring droppers), a "
                    "low-frequency excitation; the raised 1 m bump opens a gap (contact loss) rather than an impact")
 @pytest.mark.parametrize("shape", F.IRREG_SHAPES)
@@ -79,16 +79,17 @@ def test_5_irregularity_shows_in_hybrid_not_rigid(found, shape):
     assert r["ratio"] <= F.IRREG_RIGID_FRACTION * h["ratio"], found[5].ours
 
 
-@pytest.mark.xfail(strict=True, reason="measured hybrid rear std 62.2 N vs front 58.7 N (ratio 1.06 < 1.1); rigid "
-                   "63.3 vs 60.2 N (1.05): the rear pantograph fluctuates slightly more, alike in both models")
+@pytest.mark.xfail(strict=True, reason="measured hybrid rear std 64.2 N vs front 57.1 N (ratio 1.12: the hybrid clause "
+                   "holds); rigid 63.3 vs 60.2 N (1.0505 > 1.05): the rear fluctuates more in both models, so the "
+                   "rigid clause misses, by a hair on these quick settings (1.11 at the full ones)")
 def test_6_rear_pantograph_varies_more_hybrid(found):
     v = found[6].values
     assert v["std_rear_N"] >= F.REAR_RATIO_MIN * v["std_front_N"], found[6].ours
     assert v["rigid_ratio"] <= F.REAR_CLOSE_MAX, found[6].ours
 
 
-@pytest.mark.xfail(strict=True, reason="measured X std 14.95 N hybrid vs 15.44 N rigid (ratio 0.97 < 1), "
-                   "correlation 1.00; Z std 11.12 vs 11.53 N (0.96 < 1), correlation 1.00: X is friction in both "
+@pytest.mark.xfail(strict=True, reason="measured X std 14.72 N hybrid vs 15.44 N rigid (ratio 0.95 < 1), "
+                   "correlation 0.99; Z std 11.07 vs 11.53 N (0.96 < 1), correlation 1.00: X is friction in both "
                    "models and Z comes mostly from the strips' roll on their mounts, common to both")
 def test_7_x_and_z_forces_same_trend_hybrid_slightly_larger(found):
     assert found[7].holds, found[7].ours

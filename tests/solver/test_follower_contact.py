@@ -23,8 +23,9 @@ KICK_J = 0.5 * 3.56 * 0.05**2
 
 
 def _system(pantograph, normal="deformed", extra=()):
+    # one contact per strip, as these tests were written (the width's own contacts: WIDE below)
     s = load_scenario("en50318", LINE_3D + [f"pantograph={pantograph}", f"pantograph.contact_normal={normal}",
-                                            *extra])
+                                            "pantograph.contact_width_points=1", *extra])
     return build_system(s)
 
 
@@ -173,10 +174,10 @@ def test_the_modal_kernel_slides_along_the_relative_velocity_as_the_reference(pa
         assert got[d] == pytest.approx(want[d], rel=1e-4, abs=1e-6)
 
 
-def _energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> tuple[float, float]:
+def _energy_drift(normal: str, dt_s: float, duration_s: float = 0.2, extra=()) -> tuple[float, float]:
     """Max |E(t) - E(0)| and the perturbation's energy for the undamped, frictionless line at rest
     with the pantograph's DOFs kicked (random velocities, 4.45 mJ), trapezoidal rule (alpha = 0)."""
-    sy = _system("hybrid", normal, CONSERVATIVE)
+    sy = _system("hybrid", normal, (*CONSERVATIVE, *extra))
     sy.set_speed(0.0)  # a standing contact: the system is autonomous, its energy a constant
     st = ReferenceStepper(sy, dt_s, 0.0)
     n_cat = sy.catenary.n_dof
@@ -216,12 +217,12 @@ def test_the_follower_contact_conserves_energy_to_second_order_and_the_undeforme
     assert drift0 > 100 * drift
 
 
-def _modal_energy_drift(normal: str, dt_s: float, duration_s: float = 0.2) -> float:
+def _modal_energy_drift(normal: str, dt_s: float, duration_s: float = 0.2, extra=()) -> float:
     """The modal kernel's max |E(t) - E(0)| over the kick's energy, for the same undamped, frictionless
     standing contact as ``_energy_drift``: modes and pantographs by the trapezoidal rule (HHT alpha = 0),
     no quasi-static residual (its compliance would hold energy that the follower rows leave out, by
     design: docs/pantographs.md). E = modal energy + pantographs' energy + the penalty's lam^2 / 2 k_c."""
-    sy = _system("hybrid", normal, CONSERVATIVE)
+    sy = _system("hybrid", normal, (*CONSERVATIVE, *extra))
     sy.set_speed(0.0)
     st = ModalStepper(sy, dt_s, 0.0, scheme="hht", residual=False, cutoff_hz=80.0)
     n_cat = sy.catenary.n_dof
@@ -254,6 +255,23 @@ def test_the_modal_kernel_with_the_follower_contact_conserves_energy_to_second_o
     drift0 = _modal_energy_drift("undeformed", 1e-3)
     assert drift0 > 100 * drift
     assert _modal_energy_drift("undeformed", 5e-4) > 0.5 * drift0
+
+
+WIDE = ("pantograph.contact_width_points=2",)  # the bundled hybrid's two contacts across each strip
+
+
+def test_contacts_across_the_width_conserve_energy_to_second_order_in_both_solvers():
+    """The follower contact at two points across each strip's width (each its own penalty, its point
+    moving with the strip's pitch): the same conservation as with one, in the reference and the modal
+    kernel (measured: reference 7.9e-7 of the kick at 1 ms, ratio 3.7; modal 2.9e-6, ratio 3.6; with one
+    contact 7.5e-7, 3.8 and 3.0e-6, 3.7)."""
+    drift, kick = _energy_drift("deformed", 1e-3, extra=WIDE)
+    drift_half, _ = _energy_drift("deformed", 5e-4, extra=WIDE)
+    assert drift < 2e-6 * kick
+    assert 3.0 < drift / drift_half < 5.0
+    m1, m2 = _modal_energy_drift("deformed", 1e-3, extra=WIDE), _modal_energy_drift("deformed", 5e-4, extra=WIDE)
+    assert m1 < 1e-5
+    assert 3.0 < m1 / m2 < 5.0
 
 
 @pytest.mark.parametrize("pantograph", ["rigid", "hybrid"])

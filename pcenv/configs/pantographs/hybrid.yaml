@@ -19,3 +19,6 @@ contact_stiffness_N_m: 50000.0    # [A] as EN 50318
 friction_coefficient: 0.2         # [A] as `rigid`
 contact_normal: deformed           # the force along the deformed strip's normal, its turn in the step
                                    # (docs/pantographs.md); the environments pin `undeformed`
+contact_width_m: 0.04             # [A] the carbon's width along X (40 x 22 mm, configs/strips/seed-strip.yaml)
+contact_width_points: 2           # the penalty spread over that width, two Gauss points per strip (exact in
+                                  # full contact; docs/pantographs.md, "The strip's width"); the environments pin 1

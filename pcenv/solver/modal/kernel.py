@@ -27,8 +27,8 @@ from pcenv.solver.modal import structs as _structs
 from pcenv.solver.jit_cache import flush_if_changed
 from pcenv.solver.modal.contact import (ERR_OFF_LINE, ERR_OFF_STRIP, friction_row, geometry, hermite_entries,
                                         hermite_shapes, residual_entry, sliding_direction)
-from pcenv.solver.modal.ops import (FM, axpy, dot, dot2, dot3, dot4, gram_follow, newmark, predict, predict1,
-                                    predict4, project, row_axpy, row_dot, row_dots, solve_in_place, update,
+from pcenv.solver.modal.ops import (FM, axpy, dot, dot2, dot3, dot4, gram_follow, lincomb, newmark, predict,
+                                    predict1, predict4, project, row_axpy, row_dot, row_dots, solve_in_place, update,
                                     update_direct, update_direct4)
 
 # error codes returned by run_steps (0 = fine)
@@ -160,8 +160,9 @@ def friction_residual(i, j, modes, work):
 def friction_rows(j, e, xi, speed, line, modes, cols, state, work):
     """Collector j's friction in the step: the sliding direction at the step's start, its row g
     (strip and wire), the modal projection of g and the force rows b + mu g on the modes (phif)
-    and the strip (frow). phig and phif are written only in the blocks of modes that g reaches
-    (flagged in g_blk); elsewhere the force row is the contact's own (phic).
+    and the strip (frow). phif is written only in the blocks of modes that g reaches (flagged in
+    g_blk), phig there too (everywhere, zero outside them, with the deformed normal); elsewhere the
+    force row is the contact's own (phic).
 
     One simplification, by design: g's vertical and lateral entries on the wire, which come from
     the vibration velocities alone (a few 1e-4 of the axial one at speed), are left out while
@@ -183,18 +184,26 @@ def friction_rows(j, e, xi, speed, line, modes, cols, state, work):
         g_blk[j, b] = False
     for i in range(ng):
         g_blk[j, type_blk[g_type[j, i]]] = True
+    if cols.follow[j]:
+        # the deformed normal: g reaches the wire's vertical and lateral blocks too (four Hermite
+        # entries each), so it is projected as the contact vector is, each mode written once (entry by
+        # entry, zeroing first, it took 23 % of the deformed step's profile samples; the results are the
+        # same to the bit; the undeformed normal's g has the two axial entries alone and keeps its own
+        # arithmetic; docs/benchmarks.md, session 21)
+        project(ng, g_node[j], g_type[j], g_w[j], phig[j], type_m0, type_width, type_ptr, phi_rows)
     for b in range(blk.shape[0]):
         if not g_blk[j, b]:
             continue
         live[b] = True
         k0, k1 = blk[b, 0], blk[b, 1]
-        for k in range(k0, k1):
-            phig[j, k] = 0.0
-        for i in range(ng):
-            if type_blk[g_type[j, i]] == b:
-                row_axpy(g_node[j, i], g_type[j, i], g_w[j, i], phig[j], type_m0, type_width, type_ptr, phi_rows)
-        for k in range(k0, k1):
-            phif[j, k] = phic[j, k] + mu * phig[j, k]
+        if not cols.follow[j]:
+            for k in range(k0, k1):
+                phig[j, k] = 0.0
+            for i in range(ng):
+                if type_blk[g_type[j, i]] == b:
+                    row_axpy(g_node[j, i], g_type[j, i], g_w[j, i], phig[j], type_m0, type_width, type_ptr,
+                             phi_rows)
+        lincomb(phif[j, k0:k1], phic[j, k0:k1], mu, phig[j, k0:k1])
     for i in range(cols.n_dof[j]):
         work.frow[j, i] = work.prow_all[j, i] + mu * work.grow[j, i]
 

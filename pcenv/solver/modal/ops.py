@@ -166,6 +166,13 @@ def axpy(alpha, x, y):
 
 
 @njit(cache=True, fastmath=FM)
+def lincomb(out, x, alpha, y):
+    """out = x + alpha y over 1-D views of equal length (contiguous, so it vectorises)."""
+    for k in range(out.size):
+        out[k] = x[k] + alpha * y[k]
+
+
+@njit(cache=True, fastmath=FM)
 def dot3(a, b, c):
     """Sum of a[k] b[k] c[k]."""
     n = a.size

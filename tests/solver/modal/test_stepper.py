@@ -92,13 +92,15 @@ def test_modal_agrees_with_reference_on_seed_hybrid():
         assert f_m.std() == pytest.approx(f_r.std(), rel=0.02)
 
 
-@pytest.mark.parametrize("pantograph", ["hybrid", pytest.param("rigid", marks=pytest.mark.slow)])
-def test_modal_agrees_with_reference_with_the_deformed_normal(pantograph):
+@pytest.mark.parametrize("pantograph,extra", [("hybrid", ()), pytest.param("rigid", (), marks=pytest.mark.slow),
+                                               pytest.param("hybrid", ("pantograph.contact_width_points=2",),
+                                                            marks=pytest.mark.slow, id="hybrid-width2")])
+def test_modal_agrees_with_reference_with_the_deformed_normal(pantograph, extra):
     """The follower contact (the deformed strip's normal, its geometric stiffness in the step) in
     both solvers: the same margins as the undeformed case, and the Z force and the strip-centre
     accelerations too (measured on hybrid: std 0.35 %, worst band 0.57 dB, Z std 0.2 %, peak
-    acceleration 2.1 %)."""
-    ref, mod = _pair(f"seed-350-{pantograph}", SEED_QUICK + ["pantograph.contact_normal=deformed"])
+    acceleration 2.1 %); also with two contacts across each strip's width."""
+    ref, mod = _pair(f"seed-350-{pantograph}", SEED_QUICK + ["pantograph.contact_normal=deformed", *extra])
     _assert_agree(ref, mod)
     fz_r = ref.force_component_N(0, 2)[ref._in_section(0)]
     fz_m = mod.force_component_N(0, 2)[mod._in_section(0)]
