@@ -4,7 +4,7 @@
 For each number of points (default 1, 2, 3, 4, 8) runs the scenario with the modal solver and prints the
 0-20 Hz statistics of the total vertical force, the X and Z forces' std, the unfiltered peak strip
 accelerations (X, Y), the front strip's pitch at the wire (rms and largest; the section rotation about Z,
-as scripts/strip_pitch.py measures it) and the kernel's time per 1 ms step (fastest of 3 whole runs,
+scripts/strip_pitch.py's) and the kernel's time per 1 ms step (fastest of 3 whole runs,
 nothing recorded: run it on an otherwise idle machine for the timings).
 
     .venv/bin/python scripts/contact_width_check.py [--points 1,2,3,4,8] [--set key=value ...]
@@ -19,29 +19,11 @@ from pathlib import Path
 import numpy as np
 
 from pcenv.config import load_scenario
-from pcenv.simulation import build_system, simulate
-from pcenv.solver.build import make_stepper
+from pcenv.simulation import simulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from normal_cost import time_per_step  # noqa: E402  (the same timing as the normal's cost table)
-
-
-def pitch_at_wire(s) -> np.ndarray:
-    """The front strip's section rotation about Z under the wire, every step in the section."""
-    sy = build_system(s)
-    st = make_stepper(sy, s.solver)
-    pg, c0 = sy.pantographs[0], sy.collectors[0]
-    x0, x1 = s.section_m
-    out = []
-    while True:
-        st.step()
-        x = sy.collector_x(c0, st.t_s)
-        if x > x1:
-            break
-        if x >= x0:
-            q = st.u[c0.dof_offset:c0.dof_offset + pg._m]
-            out.append(float(pg._surface_at(float(sy.catenary.geo.stagger_m(x))).twist @ q))
-    return np.array(out)
+from strip_pitch import front_strip_pitch  # noqa: E402  (the same pitch as scripts/strip_pitch.py)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
         s = load_scenario("seed-350-hybrid", ["solver.kind=modal", f"pantograph.contact_width_points={n}", *a.overrides])
         p = simulate(s).summary()["pantographs"][0]
         t, acc = p["total"], p["accel_peak_g"]
-        pitch = pitch_at_wire(s)
+        pitch = front_strip_pitch(s)[0]
         print(f"| {n} | {t['mean_N']:.2f} | {t['std_N']:.2f} | {t['max_N']:.1f} | {t['min_N']:.1f} | "
               f"{t['loss_pct']:.2f} | {p['force_x']['std_N']:.2f} | {p['force_z']['std_N']:.2f} | "
               f"{acc['x']:.1f} / {acc['y']:.2f} | {np.sqrt(np.mean(pitch**2)):.3f} / {np.abs(pitch).max():.3f} | "

@@ -24,14 +24,11 @@ from pcenv.config import load_scenario
 from pcenv.simulation import build_system
 from pcenv.solver.modal import ModalStepper
 
-WIDTH_M = 0.04  # the carbon (pantograph.contact_width_m in the bundled file)
 
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--set", action="append", default=[], dest="overrides")
-    args = ap.parse_args(argv)
-    s = load_scenario("seed-350-hybrid", args.overrides)
+def front_strip_pitch(s) -> tuple[np.ndarray, np.ndarray]:
+    """(pitch, penetration) of scenario s's front strip under the wire, every step in the section: its
+    section rotation about Z there (rad) and its contacts' forces over k_c (m; with contacts across the
+    width, their mean penetration)."""
     sy = build_system(s)
     st = ModalStepper(sy, s.solver.dt_s)
     pg, c0 = sy.pantographs[0], sy.collectors[0]
@@ -49,13 +46,23 @@ def main(argv=None) -> int:
         lateral = float(sy.catenary.geo.stagger_m(x))
         pitch.append(float(pg._surface_at(lateral).twist @ q[:m]))
         pen.append(float(st.lam_c[:n_w].sum()) / k_c)  # the front strip's contacts across its width
-    pitch, pen = np.array(pitch), np.array(pen)
-    edge = np.mean(0.5 * WIDTH_M * np.abs(pitch) > pen)
+    return np.array(pitch), np.array(pen)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--set", action="append", default=[], dest="overrides")
+    args = ap.parse_args(argv)
+    s = load_scenario("seed-350-hybrid", args.overrides)
+    pitch, pen = front_strip_pitch(s)
+    p = s.pantograph
+    k_c, w = p.contact_stiffness_N_m, p.contact_width_m  # the carbon's width (the bundled file's 40 mm)
+    edge = np.mean(0.5 * w * np.abs(pitch) > pen)
     print(f"front strip pitch at the contact: rms {np.sqrt(np.mean(pitch**2)):.3f} rad, largest {np.abs(pitch).max():.3f} rad")
     print(f"penetration lam / k_c: mean {1e3 * pen.mean():.2f} mm")
-    print(f"samples where a {1e3 * WIDTH_M:.0f} mm wide strip would touch at an edge: {100 * edge:.1f} %")
-    print(f"pitch stiffness of a uniform penalty over the width, k_c w^2 / 12: {k_c * WIDTH_M**2 / 12:.2f} N m/rad "
-          f"(the mounts' restraint: {pg.params.strip.mount.rot_z_stiffness_Nm_rad:g} N m/rad)")
+    print(f"samples where a {1e3 * w:.0f} mm wide strip would touch at an edge: {100 * edge:.1f} %")
+    print(f"pitch stiffness of a uniform penalty over the width, k_c w^2 / 12: {k_c * w**2 / 12:.2f} N m/rad "
+          f"(the mounts' restraint: {p.strip.mount.rot_z_stiffness_Nm_rad:g} N m/rad)")
     return 0
 
 
